@@ -42,6 +42,7 @@
 #include "toptraj/status.hpp"
 #include "toptraj/trajectory.hpp"
 
+#include <string>
 #include <vector>
 
 namespace toptraj {
@@ -58,6 +59,7 @@ struct FixedTimeBlendResult {
   std::vector<bool> stops;               ///< per waypoint: true where the trajectory comes to rest (or ends)
   int retiming_rounds = 0;               ///< rounds used, over all phases and stop trials
   bool stopped_everywhere = false;       ///< true when the passing plan failed and every waypoint became a stop
+  std::string passing_failure;           ///< when stopped_everywhere: why no passing plan was kept
 };
 
 /// The notes' fixed-time blend law (§2.4, §4): constant-velocity segments, blends of a predefined half time

@@ -1,6 +1,7 @@
 #pragma once
 // The methods by name: one entry point for the API, the `toptraj` command and the reports.
 
+#include <cstddef>
 #include <optional>
 #include <span>
 #include <string>
@@ -37,6 +38,9 @@ struct SolveOptions {
   /// NLP methods: this adapter instead of nlp_solver's (not owned; tests inject misbehaving solvers through it).
   const NlpBackend* nlp_backend = nullptr;
   int spline_opt_extra_knots = 0;           ///< spline-opt: free knots added inside every segment (0: the classic formulation)
+  /// [bytes] a problem whose estimated memory for the method exceeds this is refused with a message naming its
+  /// size (docs/problem-format.md, "Size and memory"); 0: the memory available to the process.
+  std::size_t memory_limit_bytes = 0;
 };
 
 /// How a method ended.

@@ -641,6 +641,7 @@ FixedTimeBlendResult fixed_time_blend(const Problem& input, double blend_half_ti
     if (failure.empty()) {
       fill_result(result, stopping, std::move(trajectory));
       result.stopped_everywhere = true;
+      result.passing_failure = why;
       return result;
     }
     why += "; with a stop at every waypoint: exact check failed: " + failure;

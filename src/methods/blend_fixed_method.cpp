@@ -11,7 +11,8 @@ MethodOutcome run_blend_fixed(const Problem& problem, const SolveOptions& option
   outcome.trajectory = std::move(law.trajectory);
   if (law.stopped_everywhere) {
     outcome.termination = Termination::fallback;
-    outcome.status = "fallback: the corners could not all be passed, so the trajectory stops at every waypoint";
+    outcome.status = "fallback: the corners could not all be passed (" + law.passing_failure +
+                     "), so the trajectory stops at every waypoint";
   }
   return outcome;
 }

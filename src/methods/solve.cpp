@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 
+#include "methods/memory_estimate.hpp"
 #include "methods/method_registry.hpp"
 
 namespace toptraj {
@@ -56,6 +57,13 @@ SolveResult solve(const Problem& problem, std::string_view method, const SolveOp
   if (problem.limits.has_jerk() && !entry->info.meets_jerk_limits) {
     result.status = result.method + ": cannot meet a jerk limit (limits.jerk): its trajectories step in acceleration" +
                     jerk_capable_methods();
+    return result;
+  }
+  // Refused before anything is allocated for it, rather than killed by the system half-way.
+  if (std::string refusal = detail::memory_refusal(method, problem.joint_count(), problem.waypoint_count(),
+                                                   options.memory_limit_bytes);
+      !refusal.empty()) {
+    result.status = std::move(refusal);
     return result;
   }
   Problem prepared = problem.with_defaults();
