@@ -15,6 +15,7 @@
 #include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
 #include "nlp/blend_nlp.hpp"
+#include "nlp/variable_scaled_nlp.hpp"
 #include "toptraj/parabolic_blend.hpp"
 
 namespace toptraj::detail {
@@ -109,19 +110,34 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   const BlendedPlan warm_plan = warm->plan;
   const bool near_optimal = warm->near_optimal;
   return run_nlp_method(std::move(warm->checked), [&] {
-    auto nlp = std::make_unique<BlendNlp>(problem, warm_plan);
+    auto blend = std::make_unique<BlendNlp>(problem, warm_plan);
+    const BlendNlp& formulation = *blend;
     NlpMethodParts parts;
-    parts.warm_variables = nlp->variables_from_plan(warm_plan);
-    parts.cold_variables = nlp->cold_start();
+    parts.warm_variables = formulation.variables_from_plan(warm_plan);
+    parts.cold_variables = formulation.cold_start();
     parts.near_optimal_start = near_optimal;
-    parts.checked_solution = [&problem, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
+    // Corners at tolerances far below the segment lengths have variables orders of magnitude below the
+    // others; the solver then sees them rescaled to about 1 (blend_nlp.hpp, variable_scales()). Elsewhere every
+    // scale is 1 and the solver gets the formulation itself.
+    std::vector<double> scales = formulation.variable_scales();
+    const VariableScaledNlp* rescaled = nullptr;
+    if (std::any_of(scales.begin(), scales.end(), [](double scale) { return scale != 1.0; })) {
+      auto scaled = std::make_unique<VariableScaledNlp>(std::move(blend), std::move(scales));
+      parts.warm_variables = scaled->scaled(parts.warm_variables);
+      parts.cold_variables = scaled->scaled(parts.cold_variables);
+      rescaled = scaled.get();
+      parts.nlp = std::move(scaled);
+    } else {
+      parts.nlp = std::move(blend);
+    }
+    parts.checked_solution = [&problem, &formulation, rescaled](std::span<const double> y, std::string& rejected) {
+      const std::vector<double> x = rescaled ? rescaled->unscaled(y) : std::vector<double>(y.begin(), y.end());
       BlendedPlan plan;
       std::optional<CheckedTrajectory> checked;
       if (rejected = formulation.repaired_plan(x, plan); rejected.empty())
         if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) checked = std::move(repaired->checked);
       return checked;
     };
-    parts.nlp = std::move(nlp);
     return parts;
   }, options);
 }

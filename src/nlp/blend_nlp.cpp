@@ -13,6 +13,10 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Two unit directions closer than this are one line: the waypoint is passed at speed.
 constexpr double kCollinearDirectionGap = 1e-12;
+// variable_scales() rescales a corner whose speeds or blend duration are naturally below this (in the NLP's
+// units; where they are of the others' size the solver needs no help), never below the smallest scale.
+constexpr double kLargestSmallScale = 1e-4;
+constexpr double kSmallestVariableScale = 1e-12;
 
 double geometric_mean(const std::vector<double>& values) {
   double log_sum = 0.0;
@@ -495,6 +499,28 @@ std::string BlendNlp::repaired_plan(std::span<const double> x, BlendedPlan& plan
     if (why.empty()) return why;
   }
   return "no repair made the solution consistent: " + why;
+}
+
+std::vector<double> BlendNlp::variable_scales() const {
+  std::vector<double> scales(variable_count_, 1.0);
+  const double tolerance = problem_.tolerance / length_unit_;
+  for (const Corner& corner : corners_) {
+    if (corner.kind != CornerKind::blend) continue;
+    const Eigen::VectorXd turn = corner.outgoing - corner.incoming;
+    double ratio = kInfinity;  // R: acceleration per unit speed change of the slowest-turning joint
+    for (int j : corner.moving_joints)
+      if (turn(j) != 0.0) ratio = std::min(ratio, acceleration_limits_(j) / std::abs(turn(j)));
+    if (!std::isfinite(ratio)) continue;
+    const double turn_length = turn.norm();
+    // e = x = speed (at most about the speed unit), and the shortest blend for it, b = speed / R, which is
+    // short at a near-collinear corner (R large) whatever the tolerance.
+    const double speed = std::clamp(std::sqrt(8.0 * tolerance * ratio / turn_length), kSmallestVariableScale, 1.0);
+    const double duration = std::clamp(speed / ratio, kSmallestVariableScale, 1.0);
+    if (!(speed < kLargestSmallScale) && !(duration < kLargestSmallScale)) continue;
+    scales[corner.entry] = scales[corner.exit] = speed;
+    scales[corner.duration] = duration;
+  }
+  return scales;
 }
 
 }  // namespace toptraj

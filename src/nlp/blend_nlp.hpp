@@ -73,6 +73,13 @@ class BlendNlp final : public SparseNlp {
   std::vector<double> variables_from_plan(const BlendedPlan& plan) const;
   /// A generic start: every free speed at half its limit, blends just long enough for them, no coast.
   std::vector<double> cold_start() const;
+  /// The natural magnitude of each variable, for VariableScaledNlp: 1, except at a blend corner whose
+  /// tolerance is far below the segment lengths. There deviation and acceleration together bound the speeds
+  /// e = x = v and the duration b: v |turn| b <= 8 tol and v / b <= R, R = min_j amax_j / |turn_j| (§2.4,
+  /// turn = u_out - u_in), so v <= sqrt(8 tol R / |turn|) (at most about 1) and b >= v / R; when either is
+  /// below 1e-4, the blend's speeds are scaled by that v and its duration by v / R (docs/blend-opt.md). The
+  /// second case is a near-collinear corner, passed near full speed by a very short blend.
+  std::vector<double> variable_scales() const;
   /// The plan of a (near-)solution, repaired so that it is a consistent family member: speeds clipped to
   /// their bounds, blends shortened to the tolerance, peaks re-derived from the lengths. `shrink` < 1
   /// scales every free speed down to make room for rounding. Duration in seconds via plan_duration().

@@ -1,0 +1,153 @@
+// Very small tolerances in blend-opt (docs/blend-opt.md): VariableScaledNlp's chain rule, the natural scales
+// of BlendNlp's corner variables, and soak problems that fell back before the rescaling.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "nlp/blend_nlp.hpp"
+#include "nlp/variable_scaled_nlp.hpp"
+#include "test_support.hpp"
+#include "toptraj/solve.hpp"
+
+namespace toptraj {
+namespace {
+
+using testing::make_problem;
+
+struct Derivatives {
+  std::vector<double> lower, upper, gradient, constraints, jacobian, hessian;
+  double objective = 0.0;
+};
+
+Derivatives evaluate(const SparseNlp& nlp, const std::vector<double>& x, const std::vector<double>& multipliers) {
+  Derivatives d;
+  d.lower.resize(nlp.variable_count());
+  d.upper.resize(nlp.variable_count());
+  nlp.variable_bounds(d.lower, d.upper);
+  d.objective = nlp.objective(x);
+  d.gradient.resize(nlp.variable_count());
+  nlp.objective_gradient(x, d.gradient);
+  d.constraints.resize(nlp.constraint_count());
+  nlp.constraints(x, d.constraints);
+  d.jacobian.resize(nlp.jacobian_nonzero_count());
+  nlp.jacobian_values(x, d.jacobian);
+  d.hessian.resize(nlp.hessian_nonzero_count());
+  nlp.hessian_values(x, 0.7, multipliers, d.hessian);
+  return d;
+}
+
+Problem tiny_tolerance_corners(double tolerance) {
+  return make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1.5}}, {1, 2}, {3, 1}, tolerance);
+}
+
+TEST(VariableScaledNlp, ChainRuleOnEveryDerivative) {
+  const Problem problem = tiny_tolerance_corners(1e-9);
+  const BlendedPlan plan = stop_at_every_corner_plan(problem);
+  auto inner = std::make_unique<BlendNlp>(problem, plan);
+  const BlendNlp& blend = *inner;
+  const std::vector<double> scales = blend.variable_scales();
+  const VariableScaledNlp scaled(std::move(inner), scales);
+
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(0.1, 1.0);
+  std::vector<double> y(scaled.variable_count()), multipliers(scaled.constraint_count());
+  for (double& value : y) value = unit(rng);
+  for (double& value : multipliers) value = unit(rng);
+  const std::vector<double> x = scaled.unscaled(y);
+  const Derivatives outer = evaluate(scaled, y, multipliers), original = evaluate(blend, x, multipliers);
+
+  std::vector<int> jacobian_rows(blend.jacobian_nonzero_count()), jacobian_columns(jacobian_rows.size());
+  blend.jacobian_structure(jacobian_rows, jacobian_columns);
+  std::vector<int> hessian_rows(blend.hessian_nonzero_count()), hessian_columns(hessian_rows.size());
+  blend.hessian_structure(hessian_rows, hessian_columns);
+  EXPECT_EQ(outer.objective, original.objective);
+  EXPECT_EQ(outer.constraints, original.constraints);
+  for (std::size_t i = 0; i < scales.size(); ++i) {
+    EXPECT_DOUBLE_EQ(outer.gradient[i], original.gradient[i] * scales[i]);
+    EXPECT_DOUBLE_EQ(outer.lower[i], original.lower[i] / scales[i]);
+    EXPECT_DOUBLE_EQ(outer.upper[i], original.upper[i] / scales[i]);
+  }
+  for (std::size_t k = 0; k < outer.jacobian.size(); ++k)
+    EXPECT_DOUBLE_EQ(outer.jacobian[k], original.jacobian[k] * scales[jacobian_columns[k]]);
+  for (std::size_t k = 0; k < outer.hessian.size(); ++k)
+    EXPECT_DOUBLE_EQ(outer.hessian[k], original.hessian[k] * scales[hessian_rows[k]] * scales[hessian_columns[k]]);
+  const std::vector<double> back = scaled.scaled(x);
+  for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(back[i], y[i], 1e-15 * std::abs(y[i]));
+}
+
+TEST(VariableScaledNlp, RejectsScalesThatAreNotPositive) {
+  const Problem problem = tiny_tolerance_corners(1e-9);
+  auto make = [&](double bad) {
+    auto inner = std::make_unique<BlendNlp>(problem, stop_at_every_corner_plan(problem));
+    std::vector<double> scales(inner->variable_count(), 1.0);
+    scales[1] = bad;
+    return VariableScaledNlp(std::move(inner), scales);
+  };
+  EXPECT_THROW(make(0.0), std::invalid_argument);
+  EXPECT_THROW(make(std::nan("")), std::invalid_argument);
+  EXPECT_NO_THROW(make(0.5));
+}
+
+// Scales follow the corners' natural sizes: 1 at usual tolerances, about sqrt(tol) at very small ones.
+TEST(BlendNlp, VariableScalesShrinkOnlyWhereTheToleranceBinds) {
+  for (double tolerance : {0.05, 0.5}) {
+    const Problem problem = tiny_tolerance_corners(tolerance);
+    const BlendNlp nlp(problem, stop_at_every_corner_plan(problem));
+    for (double scale : nlp.variable_scales()) EXPECT_EQ(scale, 1.0) << tolerance;
+  }
+  std::vector<double> smallest;
+  for (double tolerance : {1e-9, 1e-11, 1e-13}) {
+    const Problem problem = tiny_tolerance_corners(tolerance);
+    const BlendNlp nlp(problem, stop_at_every_corner_plan(problem));
+    const std::vector<double> scales = nlp.variable_scales();
+    smallest.push_back(*std::min_element(scales.begin(), scales.end()));
+    EXPECT_LT(smallest.back(), 1e-3) << tolerance;
+  }
+  // A hundred times smaller tolerance, ten times smaller scale.
+  EXPECT_NEAR(smallest[1] / smallest[0], 0.1, 1e-9);
+  EXPECT_NEAR(smallest[2] / smallest[1], 0.1, 1e-9);
+}
+
+// Soak problem 31 of seed 1 (before the jerk draws; kind near-collinear, tolerance 5e-8): Ipopt ended in
+// Restoration_Failed before the corner variables were rescaled, and blend-opt fell back to its warm start.
+TEST(BlendOpt, ConvergesOnANearCollinearPathWithAVerySmallTolerance) {
+  const Problem problem = make_problem(
+     {{0.21415487375157305, 0.9524864454508304},
+      {0.25453710634432636, 0.9289386782909741},
+      {0.2737942982508635, 0.9177093882114089},
+      {0.2968407188160369, 0.9042705270614735},
+      {0.5063200528889292, 0.782118644460573},
+      {0.6145625292989187, 0.7190001400228365},
+      {0.7094015831057356, 0.6636974516738361},
+      {1.446919273227823, 0.23363505258099387},
+      {1.9745689227165677, -0.07404878662930703},
+      {2.008561715378155, -0.09387123740826471},
+      {2.0560003105105005, -0.12153443137980025},
+      {2.078607481888777, -0.13471750563273038},
+      {2.1623180781195943, -0.18353011938101493},
+      {2.449149272552652, -0.3507846956866939},
+      {2.478367611037144, -0.36782224784620354},
+      {2.564416341458046, -0.41799826088602327},
+      {3.018264591265556, -0.6826424408658663},
+      {3.089897272321259, -0.7244123443496815},
+      {3.139498575385926, -0.7533354989807886},
+      {3.2438584160800437, -0.814189057646679},
+      {3.2574209985365097, -0.8220975730546238},
+      {4.022017742982313, -1.2679437202558286},
+      {4.179811052125324, -1.3599550056091927},
+      {4.24534829169872, -1.3981706038375},
+      {4.39754676873577, -1.4871812043800348}},
+      {1.102, 5.194}, {3.625, 5.496}, 5.003132069214153e-08);
+  const SolveResult result = solve(problem, "blend-opt");
+  EXPECT_EQ(result.status, "ok");
+  EXPECT_EQ(result.termination, Termination::success);
+  EXPECT_LE(result.trajectory.duration(), solve(problem, "trapezoid-stop").trajectory.duration());
+}
+
+}  // namespace
+}  // namespace toptraj
