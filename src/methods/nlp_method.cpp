@@ -17,9 +17,16 @@
 namespace toptraj::detail {
 namespace {
 
-// A converged solution may come out this much longer than the warm start (rounding of the repair) and still
-// count as the method's own answer.
-constexpr double kDurationRoundingSlack = 1e-9;
+// A converged solution may come out this much longer than the warm start and still count as the method's own
+// answer (the warm start is then returned, being shorter). When the solver goes back to the warm start, which is
+// then that local optimum, the repairs lengthen its point by up to 1e-6 relative: blend-opt's repaired_plan()
+// tries speeds shrunk by up to 1 - 1e-6 (blend_nlp.cpp), spline-opt stretches its solution by at most 1e-6
+// (spline_opt_method.cpp). At 1e-9 such runs were fallbacks that said "converged to a local optimum (38.179304 s)
+// longer than the warm start (38.179304 s)" (soak, blend-opt).
+constexpr double kDurationRoundingSlack = 1e-6;
+// SLSQP's answer spares the Ipopt run of NlpSolver::automatic only when it is no longer than the warm start but
+// for the repair's smallest rounding: a longer one may be a point Ipopt would improve on.
+constexpr double kSlsqpAnswerSlack = 1e-9;
 // A run may exceed max_solve_time by this share plus this many seconds (the solvers look at the clock between
 // iterations) before the driver calls it an overrun.
 constexpr double kTimeLimitShare = 0.1;
@@ -176,7 +183,7 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
   std::optional<CheckedTrajectory> solved = checked_point(guarded.run);
   double solve_time_ms = guarded.run.solve_time_ms;
   if (options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic && backend != &ipopt_backend() &&
-      !(guarded.run.converged && solved && solved->duration <= warm.duration * (1.0 + kDurationRoundingSlack))) {
+      !(guarded.run.converged && solved && solved->duration <= warm.duration * (1.0 + kSlsqpAnswerSlack))) {
     backend = &ipopt_backend();  // SLSQP did not deliver the method's own answer
     guarded = run_solver(*backend, *parts.nlp, start, options.warm_start, near_optimal, parts.adaptive_barrier, options);
     solved = checked_point(guarded.run);

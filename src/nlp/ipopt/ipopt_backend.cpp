@@ -246,7 +246,10 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   } else {
     run.status = solver_return_name(tnlp->status());
   }
-  run.converged = !tnlp->timed_out() && !run.solution.empty() && tnlp->status() == Ipopt::SUCCESS;
+  // An acceptable point (Ipopt's acceptable_tol, 1e-6, met for 15 iterations in a row, but not tol) counts as
+  // converged: the driver checks its feasibility and the exact check its trajectory (methods/nlp_method.hpp).
+  run.converged = !tnlp->timed_out() && !run.solution.empty() &&
+                  (tnlp->status() == Ipopt::SUCCESS || tnlp->status() == Ipopt::STOP_AT_ACCEPTABLE_POINT);
   return run;
 }
 
