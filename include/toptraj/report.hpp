@@ -70,7 +70,7 @@ struct ReportRow {
   double max_deviation = 0.0;             ///< [rad] largest waypoint deviation by the exact check; NaN on failure
   double max_path_deviation = 0.0;        ///< [rad] distance from the waypoints' polyline (bound); NaN on failure
   double solve_time_ms = 0.0;             ///< [ms] wall-clock, without blend-opt's extra cold run (a timing column)
-  int nlp_iterations = 0;                 ///< of the NLP run whose result was used; 0 for closed-form methods
+  int nlp_iterations = 0;                 ///< NlpStatistics::iterations; 0 for closed-form methods
   int warm_iterations = -1;               ///< -1 when not run
   int cold_iterations = -1;               ///< -1 when not run
 };

@@ -52,7 +52,11 @@ enum class Termination {
 
 /// What an NLP run reported (zero for closed-form methods).
 struct NlpStatistics {
-  int iterations = 0;             ///< of the run whose result was used
+  /// Solver iterations behind the result: of its run, plus those of a method's earlier run on the same problem
+  /// (trapezoid-opt's retry after a fallback, spline-opt's first run before its exact one); under
+  /// NlpSolver::automatic only the back-end named in `solver` counts (an SLSQP attempt before an Ipopt retry
+  /// does not; its time does).
+  int iterations = 0;
   int warm_iterations = -1;       ///< warm-started run; -1 when not run
   int cold_iterations = -1;       ///< cold-started run; -1 when not run
   double warm_solve_time_ms = -1;

@@ -114,7 +114,7 @@ sampling). Ratios are |value| / limit: at most 1 (within 1e-9) when the trajecto
 void bind_nlp_statistics(py::module_& module) {
   py::class_<NlpStatistics, std::shared_ptr<NlpStatistics>>(module, "NlpStatistics",
                                                            "What an NLP run reported (zeros and None for closed-form methods).")
-      .def_readonly("iterations", &NlpStatistics::iterations, "Iterations of the run whose result was used.")
+      .def_readonly("iterations", &NlpStatistics::iterations, "Solver iterations behind the result (see NlpStatistics::iterations in toptraj/solve.hpp).")
       .def_property_readonly(
           "warm_iterations", [](const NlpStatistics& self) { return measured(self.warm_iterations); },
           "Iterations of the warm-started run; None when not run.")

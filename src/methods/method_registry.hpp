@@ -1,20 +1,25 @@
 #pragma once
 // Private: the table of methods behind toptraj::solve(). Each method lives in src/methods/<name>_method.cpp.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "toptraj/solve.hpp"
+#include "toptraj/trajectory_check.hpp"
 
 namespace toptraj::detail {
 
-/// What a method hands back to solve(), which then times it and runs the exact check.
+/// What a method hands back to solve(), which then times it and runs the exact check (unless `check` holds it).
 struct MethodOutcome {
   Termination termination = Termination::success;
   std::string status = "ok";
   Trajectory trajectory;
   NlpStatistics nlp;
+  /// The exact check of `trajectory` for the problem the method received, when the method ran it: solve() then
+  /// gates on it instead of checking again.
+  std::optional<TrajectoryCheck> check;
 };
 
 /// A method receives a valid problem with defaults filled in and repeated waypoints merged.

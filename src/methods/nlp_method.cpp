@@ -117,6 +117,7 @@ MethodOutcome outcome_of(Termination termination, std::string status, CheckedTra
   outcome.termination = termination;
   outcome.status = std::move(status);
   outcome.trajectory = std::move(answer.trajectory);
+  outcome.check = std::move(answer.check);
   outcome.nlp = statistics;
   return outcome;
 }
@@ -126,8 +127,9 @@ MethodOutcome outcome_of(Termination termination, std::string status, CheckedTra
 std::optional<CheckedTrajectory> checked_trajectory(const Problem& problem, const std::function<Trajectory()>& build,
                                                     std::string& why) {
   try {
-    CheckedTrajectory checked{build(), 0.0};
-    if (why = check_trajectory(checked.trajectory, problem).first_failure(problem); !why.empty()) return std::nullopt;
+    CheckedTrajectory checked{build(), 0.0, std::nullopt};
+    checked.check = check_trajectory(checked.trajectory, problem);
+    if (why = checked.check->first_failure(problem); !why.empty()) return std::nullopt;
     checked.duration = checked.trajectory.duration();
     return checked;
   } catch (const std::exception& error) {

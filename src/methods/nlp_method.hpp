@@ -29,13 +29,16 @@
 #include "toptraj/problem.hpp"
 #include "toptraj/solve.hpp"
 #include "toptraj/trajectory.hpp"
+#include "toptraj/trajectory_check.hpp"
 
 namespace toptraj::detail {
 
-/// A trajectory that passed the exact check, with its duration [s].
+/// A trajectory that passed the exact check, with its duration [s] and that check (for `problem` as the method
+/// received it, so solve() need not run it again).
 struct CheckedTrajectory {
   Trajectory trajectory;
   double duration = 0.0;
+  std::optional<TrajectoryCheck> check;
 };
 
 /// `build()`'s trajectory when it passes the exact check for `problem`, else nothing and `why` says why

@@ -87,8 +87,9 @@ SolveResult solve(const Problem& problem, std::string_view method, const SolveOp
   result.trajectory = std::move(outcome.trajectory);
   if (result.termination == Termination::failure) return result;
 
-  // The last line of defence: nothing leaves solve() without passing the exact check.
-  result.check = check_trajectory(result.trajectory, prepared);
+  // The last line of defence: nothing leaves solve() without passing the exact check (the method's own check of
+  // this trajectory for `prepared` when it ran one).
+  result.check = outcome.check ? std::move(*outcome.check) : check_trajectory(result.trajectory, prepared);
   if (const std::string failure = result.check.first_failure(prepared); !failure.empty()) {
     result.termination = Termination::failure;
     result.status = "rejected by the exact check: " + failure;

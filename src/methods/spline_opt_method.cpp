@@ -95,7 +95,7 @@ std::optional<WarmSpline> scaled_into_limits(const Problem& problem, const KnotL
       why = failure;
     } else {
       const double duration = trajectory.duration();
-      return WarmSpline{*spline, CheckedTrajectory{std::move(trajectory), duration}};
+      return WarmSpline{*spline, CheckedTrajectory{std::move(trajectory), duration, check}};
     }
     double factor = std::max(check.max_velocity_ratio, std::sqrt(check.max_acceleration_ratio));
     if (problem.limits.has_jerk()) factor = std::max(factor, std::cbrt(check.max_jerk_ratio));
