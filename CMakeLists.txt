@@ -62,7 +62,7 @@ target_link_libraries(toptraj_nlp PUBLIC toptraj_laws)
 # nlp/ipopt, nlp/nlopt: the solver adapters, the only code that sees a solver header.
 toptraj_layer_library(toptraj_ipopt nlp/ipopt)
 add_library(toptraj::ipopt ALIAS toptraj_ipopt)
-target_link_libraries(toptraj_ipopt PUBLIC toptraj_nlp PRIVATE PkgConfig::IPOPT)
+target_link_libraries(toptraj_ipopt PUBLIC toptraj_nlp PRIVATE PkgConfig::IPOPT toptraj_suitesparse)
 toptraj_layer_library(toptraj_nlopt nlp/nlopt)
 add_library(toptraj::nlopt ALIAS toptraj_nlopt)
 target_link_libraries(toptraj_nlopt PUBLIC toptraj_nlp PRIVATE NLopt::nlopt)

@@ -116,6 +116,8 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
     parts.warm_variables = formulation.variables_from_plan(warm_plan);
     parts.cold_variables = formulation.cold_start();
     parts.near_optimal_start = near_optimal;
+    // Measured on the bundled sets: the same durations as with MUMPS (docs/performance.md).
+    parts.unpivoted_kkt_factorization = true;
     // Corners at tolerances far below the segment lengths have variables orders of magnitude below the
     // others; the solver then sees them rescaled to about 1 (blend_nlp.hpp, variable_scales()). Elsewhere every
     // scale is 1 and the solver gets the formulation itself.

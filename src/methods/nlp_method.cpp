@@ -71,12 +71,14 @@ struct GuardedRun {
   std::string distrust;
 };
 
-GuardedRun run_solver(const NlpBackend& backend, const SparseNlp& nlp, const std::vector<double>& start, bool warm_start,
-                      bool near_optimal_start, bool adaptive_barrier, const SolveOptions& options) {
+GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, const std::vector<double>& start,
+                      bool warm_start, bool near_optimal_start, const SolveOptions& options) {
+  const SparseNlp& nlp = *parts.nlp;
   NlpRunOptions run_options;
   run_options.warm_start = warm_start;
   run_options.near_optimal_start = warm_start && near_optimal_start;
-  run_options.adaptive_barrier = adaptive_barrier;
+  run_options.adaptive_barrier = parts.adaptive_barrier;
+  run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
   run_options.max_iterations = options.max_iterations;
   run_options.max_solve_time = options.max_solve_time;
   GuardedRun guarded;
@@ -181,13 +183,13 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
       return std::nullopt;
     }
   };
-  GuardedRun guarded = run_solver(*backend, *parts.nlp, start, options.warm_start, near_optimal, parts.adaptive_barrier, options);
+  GuardedRun guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
   std::optional<CheckedTrajectory> solved = checked_point(guarded.run);
   double solve_time_ms = guarded.run.solve_time_ms;
   if (options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic && backend != &ipopt_backend() &&
       !(guarded.run.converged && solved && solved->duration <= warm.duration * (1.0 + kSlsqpAnswerSlack))) {
     backend = &ipopt_backend();  // SLSQP did not deliver the method's own answer
-    guarded = run_solver(*backend, *parts.nlp, start, options.warm_start, near_optimal, parts.adaptive_barrier, options);
+    guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
     solved = checked_point(guarded.run);
     solve_time_ms += guarded.run.solve_time_ms;
   }
@@ -198,7 +200,7 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
   (options.warm_start ? statistics.warm_iterations : statistics.cold_iterations) = run.iterations;
   (options.warm_start ? statistics.warm_solve_time_ms : statistics.cold_solve_time_ms) = solve_time_ms;
   if (options.measure_cold_start && options.warm_start) {
-    const NlpRun cold = run_solver(*backend, *parts.nlp, parts.cold_variables, false, false, parts.adaptive_barrier, options).run;
+    const NlpRun cold = run_solver(*backend, parts, parts.cold_variables, false, false, options).run;
     statistics.cold_iterations = cold.iterations;
     statistics.cold_solve_time_ms = cold.solve_time_ms;
   }

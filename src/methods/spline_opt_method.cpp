@@ -199,6 +199,8 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     NlpMethodParts parts;
     parts.warm_variables = nlp->variables_from_spline(warm_spline);
     parts.cold_variables = nlp->cold_start();
+    // Measured on the bundled sets: the same durations as with MUMPS to 1e-9 relative (docs/performance.md).
+    parts.unpivoted_kkt_factorization = true;
     parts.checked_solution = [&problem, &layout, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
       // The solver's durations and extra knots, re-solved exactly through the waypoints.
       const Eigen::MatrixXd extra_positions = formulation.extra_knot_positions(x);

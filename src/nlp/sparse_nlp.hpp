@@ -53,6 +53,11 @@ struct NlpRunOptions {
   /// With warm_start: the start is believed to be within a small fraction of the optimum with the right active
   /// set (e.g. blend-opt's forward-backward plan), so the solver may start with a much smaller barrier.
   bool near_optimal_start = false;
+  /// Ipopt: factorize the KKT systems with SuiteSparse's LDL' (no pivoting; several times faster than MUMPS on
+  /// these banded systems), and with MUMPS from the same start if that run does not converge. The rounding
+  /// differs from MUMPS', so a non-convex NLP may follow another path to another local optimum: set only where
+  /// measured to give the same answers (docs/performance.md, "SuiteSparse for Ipopt's KKT systems").
+  bool unpivoted_kkt_factorization = false;
 };
 
 /// What one solver run returned.

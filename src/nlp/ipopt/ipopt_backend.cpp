@@ -1,6 +1,7 @@
 #include "nlp/ipopt/ipopt_backend.hpp"
 
 #include "nlp/ipopt/ipopt_cpu_clock.hpp"
+#include "nlp/ipopt/kkt_ldl_solver.hpp"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -161,6 +162,13 @@ void set_fixed_options(Ipopt::OptionsList& list) {
   list.SetNumericValue("tol", 1e-10);
   list.SetNumericValue("constr_viol_tol", 1e-10);
   list.SetNumericValue("bound_relax_factor", 0.0);
+  // SuiteSparse's factorization (kkt_ldl_solver.hpp, through MA27's interface) reports the exact space it
+  // needs, and takes no MC19 scaling (which would need HSL's library).
+  list.SetStringValue("linear_system_scaling", "none");
+  list.SetNumericValue("ma27_la_init_factor", 1.0);
+  list.SetNumericValue("ma27_liw_init_factor", 1.0);
+  // It does not pivot, so a higher pivot tolerance would only refactorize the same matrix.
+  list.SetNumericValue("ma27_pivtolmax", 1e-8);  // = ma27_pivtol
   // MUMPS' own preprocessing (maximum transversal, scaling) and the extra refinement solve cost more than they
   // return on this well-scaled, banded KKT system (docs/blend-opt.md: 1,000 waypoints 1.07 s -> 0.30 s).
   list.SetIntegerValue("mumps_permuting_scaling", 0);
@@ -177,9 +185,13 @@ void set_fixed_options(Ipopt::OptionsList& list) {
 // forward-backward plan, 1,000-waypoint walk 21 -> 14 iterations against mu_init 1e-6).
 constexpr double kNearOptimalMuInit = 1e-11;
 
+// The linear solvers for Ipopt's KKT systems, in the order they are tried.
+enum class KktSolver { suitesparse_ldl, mumps };
+
 // Options that depend on the run. Every one of them is set on every run (to Ipopt's default where the run
 // does not need another value), so that a reused application carries nothing over from the previous run.
-void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options) {
+void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, KktSolver kkt_solver) {
+  list.SetStringValue("linear_solver", kkt_solver == KktSolver::suitesparse_ldl ? "ma27" : "mumps");
   list.SetIntegerValue("max_iter", std::max(0, options.max_iterations));
   list.SetNumericValue("max_cpu_time", std::max(1e-3, options.max_solve_time));
   // Measured on the bundled problems: the monotone barrier update needs fewer iterations from a warm start,
@@ -196,6 +208,7 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options) {
 
 // A fresh application with the fixed options, initialized; null when Ipopt rejects the options.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(const NlpRunOptions& options) {
+  install_kkt_ldl_solver();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   set_fixed_options(*app->Options());
   if (options.derivative_test) {
@@ -215,19 +228,18 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shared_application() {
   return app;
 }
 
-NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
+// One Ipopt run with one linear solver; the caller holds ipopt_mutex().
+NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options,
+                 Clock::time_point deadline, KktSolver kkt_solver) {
   NlpRun run;
   const auto started = Clock::now();
-  const auto deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_solve_time));
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
-  const IpoptCpuClockPause no_cpu_clock;  // ipopt_cpu_clock.hpp: about 85 system calls per iteration saved
   Ipopt::SmartPtr<ForwardingTnlp> tnlp = new ForwardingTnlp(nlp, start, deadline);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = options.derivative_test ? new_application(options) : shared_application();
   if (Ipopt::IsNull(app)) {
     run.status = "Invalid_Option";
     return run;
   }
-  set_run_options(*app->Options(), options);
+  set_run_options(*app->Options(), options, kkt_solver);
   if (options.derivative_test) {
     app->Options()->SetIntegerValue("max_iter", 0);
     Ipopt::SmartPtr<Ipopt::Journal> capture = new StringJournal(run.log, Ipopt::J_WARNING);
@@ -251,6 +263,29 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   run.converged = !tnlp->timed_out() && !run.solution.empty() &&
                   (tnlp->status() == Ipopt::SUCCESS || tnlp->status() == Ipopt::STOP_AT_ACCEPTABLE_POINT);
   return run;
+}
+
+// With NlpRunOptions::unpivoted_kkt_factorization, SuiteSparse's factorization first (kkt_ldl_solver.hpp), and
+// MUMPS from the same start if that run does not converge: without pivoting, the factorization can lose the
+// accuracy the last iterations need (a wrong inertia near the optimum, so Ipopt regularizes and stalls at its
+// acceptable level), which MUMPS' pivoting keeps. The retry starts afresh so that its answer is MUMPS' own. The
+// run returned is the last one, with both runs' iterations and time.
+NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
+  const auto started = Clock::now();
+  const auto deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_solve_time));
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  const IpoptCpuClockPause no_cpu_clock;  // ipopt_cpu_clock.hpp: about 85 system calls per iteration saved
+  if (!options.unpivoted_kkt_factorization || options.derivative_test)
+    return run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
+  const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
+  const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl);
+  // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above.
+  if ((first.converged && first.status == solver_return_name(Ipopt::SUCCESS)) || Clock::now() >= deadline)
+    return first;
+  NlpRun retry = run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
+  retry.iterations += first.iterations;
+  retry.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+  return retry;
 }
 
 class IpoptBackend final : public NlpBackend {

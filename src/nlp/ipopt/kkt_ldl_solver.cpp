@@ -1,0 +1,377 @@
+#include "nlp/ipopt/kkt_ldl_solver.hpp"
+
+#include <HSLLoader.h>
+
+extern "C" {
+#include <amd.h>
+#include <ldl.h>
+}
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace toptraj::detail {
+namespace {
+
+thread_local int constraint_rows_hint = 0;
+
+// MA27's IFLAG = INFO(1) values that Ipopt distinguishes (HSL's MA27 specification).
+constexpr int kSuccess = 0;
+constexpr int kDimensionOutOfRange = -1;
+constexpr int kEntryCountOutOfRange = -2;
+constexpr int kIntegerSpaceTooSmall = -3;  // INFO(2): the size needed
+constexpr int kRealSpaceTooSmall = -4;     // INFO(2): the size needed
+constexpr int kIndexOutOfRange = 1;
+constexpr int kRankDeficient = 3;  // INFO(2): the rank found; Ipopt answers by regularizing
+constexpr int kInfoLength = 20;
+constexpr int kNegativePivotsInfo = 14;  // INFO(15)
+constexpr double kDefaultPivotThreshold = 0.1;  // CNTL(1); accepted and not used: LDL does not pivot
+
+// Where the analysis and the factor live in the caller's arrays: n rows, nz entries given, factor_nonzeros
+// below the diagonal of L.
+// IW: a header (the solve is given neither nz nor the factor's size), the ordering, L's pattern, the permuted
+// matrix's pattern and the slot of each given entry in it, the elimination tree, L's column counts, work space.
+// A: the caller's values (kept, as MA27 keeps them: Ipopt copies them when it enlarges A), L, D, the permuted
+// values, work space.
+struct FactorLayout {
+  static constexpr std::int64_t header_size = 4;
+  static constexpr int magic = 0x4C444C27;  // "LDL'"
+
+  std::int64_t n, nz, factor_nonzeros;
+
+  std::int64_t permutation() const { return header_size; }
+  std::int64_t factor_columns() const { return permutation() + n; }
+  std::int64_t factor_rows() const { return factor_columns() + n + 1; }
+  std::int64_t matrix_columns() const { return factor_rows() + factor_nonzeros; }
+  std::int64_t matrix_rows() const { return matrix_columns() + n + 1; }
+  std::int64_t entry_slots() const { return matrix_rows() + nz; }
+  std::int64_t parents() const { return entry_slots() + nz; }
+  std::int64_t column_counts() const { return parents() + n; }
+  std::int64_t pattern_workspace() const { return column_counts() + n; }
+  std::int64_t flag_workspace() const { return pattern_workspace() + n; }
+  std::int64_t count_workspace() const { return flag_workspace() + n; }
+  std::int64_t integer_size() const { return count_workspace() + n; }
+
+  std::int64_t factor_values() const { return nz; }
+  std::int64_t pivots() const { return factor_values() + factor_nonzeros; }
+  std::int64_t matrix_values() const { return pivots() + n; }
+  std::int64_t value_workspace() const { return matrix_values() + nz; }
+  std::int64_t real_size() const { return value_workspace() + n; }
+};
+
+// IKEEP (3n, kept by the caller from the analysis on): AMD's ordering; which rows the ordering in IW delays; and
+// whether IW holds an analysis for those rows (set by a factorization, cleared by the analysis and whenever IW
+// is found too small, because the caller then gives a fresh IW).
+struct KeepLayout {
+  int* keep;
+  int n;
+  int* fill_reducing_order() const { return keep; }
+  int* delayed_rows() const { return keep + n; }
+  int& analysis_in_iw() const { return keep[2 * static_cast<std::ptrdiff_t>(n)]; }
+};
+
+// The pattern of A + A' without the diagonal, by columns, 0-based (duplicates kept: AMD accepts them).
+struct SymmetricPattern {
+  std::vector<int> columns, rows;
+};
+
+SymmetricPattern symmetric_pattern(int n, int nz, const int* rows, const int* columns) {
+  SymmetricPattern pattern;
+  pattern.columns.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int k = 0; k < nz; ++k) {
+    if (rows[k] == columns[k]) continue;
+    ++pattern.columns[static_cast<std::size_t>(rows[k])];
+    ++pattern.columns[static_cast<std::size_t>(columns[k])];
+  }
+  for (int j = 0; j < n; ++j) pattern.columns[j + 1] += pattern.columns[j];
+  pattern.rows.resize(static_cast<std::size_t>(pattern.columns[n]));
+  std::vector<int> next(pattern.columns.begin(), pattern.columns.end() - 1);
+  for (int k = 0; k < nz; ++k) {
+    if (rows[k] == columns[k]) continue;
+    pattern.rows[next[columns[k] - 1]++] = rows[k] - 1;
+    pattern.rows[next[rows[k] - 1]++] = columns[k] - 1;
+  }
+  return pattern;
+}
+
+// The ordering to factorize in: AMD's, except that every delayed row (a row whose diagonal is zero) moves to just after the first of its neighbours to be eliminated that is not delayed, or that
+// is delayed and has moved itself: that elimination fills its diagonal. Sort keys: 2 x AMD position for
+// the rows that stay; a delayed row's key is one more than its neighbour's, or its own if that is later
+// (a shortest-path computation from the rows that stay). A delayed row without such a neighbour stays.
+void delayed_order(int n, const SymmetricPattern& pattern, const int* fill_reducing_order,
+                   const std::vector<char>& delayed, int* order) {
+  std::vector<std::int64_t> own_key(static_cast<std::size_t>(n)), key(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) own_key[fill_reducing_order[k]] = 2 * static_cast<std::int64_t>(k);
+  using Candidate = std::pair<std::int64_t, int>;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> candidates;
+  std::vector<char> settled(static_cast<std::size_t>(n), 0);
+  const auto offer_neighbours = [&](int row) {
+    for (int p = pattern.columns[row]; p < pattern.columns[row + 1]; ++p) {
+      const int neighbour = pattern.rows[p];
+      if (delayed[neighbour] && !settled[neighbour])
+        candidates.push({std::max(own_key[neighbour], key[row] + 1), neighbour});
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    key[i] = own_key[i];
+    if (!delayed[i]) settled[i] = 1;
+  }
+  for (int i = 0; i < n; ++i)
+    if (!delayed[i]) offer_neighbours(i);
+  while (!candidates.empty()) {
+    const auto [candidate_key, row] = candidates.top();
+    candidates.pop();
+    if (settled[row]) continue;
+    settled[row] = 1;
+    key[row] = candidate_key;
+    offer_neighbours(row);
+  }
+  std::vector<Candidate> sorted(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) sorted[i] = {key[i], i};
+  std::sort(sorted.begin(), sorted.end());
+  for (int k = 0; k < n; ++k) order[k] = sorted[k].second;
+}
+
+// The permuted matrix P A P' as LDL reads it: its upper triangle by columns, one slot per given entry (LDL sums
+// duplicates, and an entry given in both triangles lands twice in the same place, as MA27 sums it).
+// Fills columns (n + 1), rows (nz) and, per given entry, its slot; counts (n) is work space.
+void permuted_upper_pattern(int n, int nz, const int* rows, const int* columns, const int* inverse_order,
+                            int* matrix_columns, int* matrix_rows, int* entry_slots, int* counts) {
+  std::fill(counts, counts + n, 0);
+  for (int k = 0; k < nz; ++k) ++counts[std::max(inverse_order[rows[k] - 1], inverse_order[columns[k] - 1])];
+  matrix_columns[0] = 0;
+  for (int j = 0; j < n; ++j) {
+    matrix_columns[j + 1] = matrix_columns[j] + counts[j];
+    counts[j] = matrix_columns[j];
+  }
+  for (int k = 0; k < nz; ++k) {
+    const int row = inverse_order[rows[k] - 1];
+    const int column = inverse_order[columns[k] - 1];
+    const int slot = counts[std::max(row, column)]++;
+    matrix_rows[slot] = std::min(row, column);
+    entry_slots[k] = slot;
+  }
+}
+
+// The rows not to pivot on before a neighbour: Ipopt's constraint rows (KktConstraintRowsHint), whose diagonal
+// is zero or a tiny regularization, and every row whose diagonal is zero (a variable that enters the
+// Lagrangian linearly and has no bounds). Without values (at the analysis): the constraint rows only.
+// Delaying rows with a small but nonzero diagonal as well (up to 1e-8 or 1e-12 of the row's largest entry)
+// was measured to cost iterations: blend-opt's 1,000-waypoint walk 17 -> 29 or 21.
+std::vector<char> zero_diagonal_rows(int n, int nz, const int* rows, const int* columns, const double* values) {
+  std::vector<char> delayed(static_cast<std::size_t>(n), 0);
+  if (constraint_rows_hint > 0 && constraint_rows_hint < n)
+    std::fill(delayed.end() - constraint_rows_hint, delayed.end(), 1);
+  if (values == nullptr) return delayed;
+  std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
+  for (int k = 0; k < nz; ++k)
+    if (rows[k] == columns[k]) diagonal[rows[k] - 1] += values[k];
+  for (int i = 0; i < n; ++i)
+    if (diagonal[i] == 0.0) delayed[i] = 1;
+  return delayed;
+}
+
+// The analysis of the ordering `order` into IW (sizes checked by the caller): the ordering, the permuted
+// pattern, the elimination tree and L's column pointers.
+void analyse_into(int n, int nz, const int* rows, const int* columns, const int* order, const FactorLayout& layout,
+                  int* iw) {
+  int* inverse_order = iw + layout.pattern_workspace();
+  for (int k = 0; k < n; ++k) inverse_order[order[k]] = k;
+  std::copy(order, order + n, iw + layout.permutation());
+  int* matrix_columns = iw + layout.matrix_columns();
+  int* matrix_rows = iw + layout.matrix_rows();
+  permuted_upper_pattern(n, nz, rows, columns, inverse_order, matrix_columns, matrix_rows, iw + layout.entry_slots(),
+                         iw + layout.count_workspace());
+  ldl_symbolic(n, matrix_columns, matrix_rows, iw + layout.factor_columns(), iw + layout.parents(),
+               iw + layout.column_counts(), iw + layout.flag_workspace(), nullptr, nullptr);
+}
+
+// The number of nonzeros below L's diagonal for the ordering `order` (the symbolic analysis on scratch space).
+std::int64_t factor_nonzeros(int n, int nz, const int* rows, const int* columns, const int* order) {
+  const FactorLayout layout{n, nz, 0};
+  std::vector<int> scratch(static_cast<std::size_t>(layout.integer_size()));
+  // With factor_nonzeros 0 the layout puts L's rows nowhere: only the pattern and tree are computed.
+  analyse_into(n, nz, rows, columns, order, layout, scratch.data());
+  return scratch[layout.factor_columns() + n];
+}
+
+void clear_info(int* info) { std::fill(info, info + kInfoLength, 0); }
+
+}  // namespace
+
+namespace kkt_ldl_ma27 {
+
+// MA27ID: default controls.
+void defaults(int* icntl, double* cntl) {
+  std::fill(icntl, icntl + 30, 0);
+  std::fill(cntl, cntl + 5, 0.0);
+  cntl[0] = kDefaultPivotThreshold;
+}
+
+// MA27AD: AMD's ordering of the pattern of A + A', kept in IKEEP; INFO(5) and INFO(6): the space a factorization
+// with the constraint rows delayed needs (more is asked for if the values delay other rows).
+void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, int*, int* keep, int*,
+                int* nsteps, int*, int*, double*, int* info, double* operations) {
+  clear_info(info);
+  const int n = *n_in;
+  const int nz = *nz_in;
+  if (n < 1) {
+    info[0] = kDimensionOutOfRange;
+    return;
+  }
+  if (nz < 0) {
+    info[0] = kEntryCountOutOfRange;
+    return;
+  }
+  for (int k = 0; k < nz; ++k) {
+    if (rows[k] < 1 || rows[k] > n || columns[k] < 1 || columns[k] > n) {
+      info[0] = kIndexOutOfRange;
+      return;
+    }
+  }
+  const KeepLayout kept{keep, n};
+  try {
+    const SymmetricPattern pattern = symmetric_pattern(n, nz, rows, columns);
+    double amd_info[AMD_INFO];
+    const int ordered = amd_order(n, pattern.columns.data(), pattern.rows.data(), kept.fill_reducing_order(),
+                                  nullptr, amd_info);
+    if (ordered != AMD_OK && ordered != AMD_OK_BUT_JUMBLED) {
+      info[0] = kRealSpaceTooSmall;
+      return;
+    }
+    const std::vector<char> delayed = zero_diagonal_rows(n, nz, rows, columns, nullptr);
+    std::vector<int> order(static_cast<std::size_t>(n));
+    delayed_order(n, pattern, kept.fill_reducing_order(), delayed, order.data());
+    const FactorLayout layout{n, nz, factor_nonzeros(n, nz, rows, columns, order.data())};
+    if (layout.integer_size() > INT_MAX || layout.real_size() > INT_MAX) {
+      info[0] = kRealSpaceTooSmall;
+      return;
+    }
+    kept.analysis_in_iw() = 0;
+    info[4] = static_cast<int>(layout.real_size());
+    info[5] = static_cast<int>(layout.integer_size());
+    *operations = static_cast<double>(layout.factor_nonzeros);
+    *nsteps = 1;
+    info[0] = kSuccess;
+  } catch (...) {  // std::bad_alloc: Ipopt reports the error
+    info[0] = kRealSpaceTooSmall;
+  }
+}
+
+// MA27BD: P A P' = L D L'. INFO(15): the number of negative pivots; MAXFRT: the work space the solve needs (n).
+void factorize(int* n_in, int* nz_in, const int* rows, const int* columns, double* a, int* a_size, int* iw,
+                int* iw_size, int* keep, int*, int* work_size, int*, int*, double*, int* info) {
+  clear_info(info);
+  const int n = *n_in;
+  const int nz = *nz_in;
+  const KeepLayout kept{keep, n};
+  try {
+    // The ordering: kept from the last factorization unless other rows must be delayed now.
+    const std::vector<char> delayed = zero_diagonal_rows(n, nz, rows, columns, a);
+    const bool reuse = kept.analysis_in_iw() == 1 && iw[0] == FactorLayout::magic && iw[1] == n && iw[2] == nz &&
+                       std::equal(delayed.begin(), delayed.end(), kept.delayed_rows(),
+                                  [](char flag, int kept_flag) { return flag == kept_flag; });
+    if (!reuse) {
+      kept.analysis_in_iw() = 0;
+      std::vector<int> order(static_cast<std::size_t>(n));
+      delayed_order(n, symmetric_pattern(n, nz, rows, columns), kept.fill_reducing_order(), delayed, order.data());
+      const FactorLayout layout{n, nz, factor_nonzeros(n, nz, rows, columns, order.data())};
+      if (layout.integer_size() > *iw_size) {
+        info[0] = kIntegerSpaceTooSmall;
+        info[1] = static_cast<int>(std::min<std::int64_t>(layout.integer_size(), INT_MAX));
+        return;
+      }
+      if (layout.real_size() > *a_size) {
+        info[0] = kRealSpaceTooSmall;
+        info[1] = static_cast<int>(std::min<std::int64_t>(layout.real_size(), INT_MAX));
+        return;
+      }
+      analyse_into(n, nz, rows, columns, order.data(), layout, iw);
+      iw[0] = FactorLayout::magic;
+      iw[1] = n;
+      iw[2] = nz;
+      iw[3] = static_cast<int>(layout.factor_nonzeros);
+      std::copy(delayed.begin(), delayed.end(), kept.delayed_rows());
+      kept.analysis_in_iw() = 1;
+    }
+  } catch (...) {  // std::bad_alloc
+    kept.analysis_in_iw() = 0;
+    info[0] = kRealSpaceTooSmall;
+    info[1] = *a_size;
+    return;
+  }
+
+  const FactorLayout layout{n, nz, iw[3]};
+  const int* entry_slots = iw + layout.entry_slots();
+  double* matrix_values = a + layout.matrix_values();
+  for (int k = 0; k < nz; ++k) matrix_values[entry_slots[k]] = a[k];
+  // LDL overwrites the column counts it is given (it counts again as it goes): give it a copy.
+  int* running_counts = iw + layout.count_workspace();
+  std::copy(iw + layout.column_counts(), iw + layout.column_counts() + n, running_counts);
+  double* pivots = a + layout.pivots();
+  const int nonzero_pivots =
+      ldl_numeric(n, iw + layout.matrix_columns(), iw + layout.matrix_rows(), matrix_values,
+                  iw + layout.factor_columns(), iw + layout.parents(), running_counts, iw + layout.factor_rows(),
+                  a + layout.factor_values(), pivots, a + layout.value_workspace(), iw + layout.pattern_workspace(),
+                  iw + layout.flag_workspace(), nullptr, nullptr);
+  if (nonzero_pivots < n) {
+    info[0] = kRankDeficient;
+    info[1] = nonzero_pivots;
+    return;
+  }
+  int negative_pivots = 0;
+  for (int j = 0; j < n; ++j) {
+    if (!std::isfinite(pivots[j])) {
+      info[0] = kRankDeficient;
+      info[1] = j;
+      return;
+    }
+    negative_pivots += pivots[j] < 0.0;
+  }
+  info[kNegativePivotsInfo] = negative_pivots;
+  info[8] = static_cast<int>(layout.factor_nonzeros + n);
+  info[9] = static_cast<int>(layout.integer_size());
+  *work_size = n;
+  info[0] = kSuccess;
+}
+
+// MA27CD: solves A x = b in place of the right-hand side; W (MAXFRT = n) is work space.
+void solve(int*, double* a, int*, int* iw, int*, double* work, int*, double* rhs, int*, int*, int*, double*) {
+  const FactorLayout layout{iw[1], iw[2], iw[3]};
+  const int n = iw[1];
+  int* order = iw + layout.permutation();
+  int* factor_columns = iw + layout.factor_columns();
+  int* factor_rows = iw + layout.factor_rows();
+  double* factor_values = a + layout.factor_values();
+  ldl_perm(n, work, rhs, order);
+  ldl_lsolve(n, work, factor_columns, factor_rows, factor_values);
+  ldl_dsolve(n, work, a + layout.pivots());
+  ldl_ltsolve(n, work, factor_columns, factor_rows, factor_values);
+  ldl_permt(n, rhs, work, order);
+}
+
+}  // namespace kkt_ldl_ma27
+
+void install_kkt_ldl_solver() {
+  static std::once_flag installed;
+  std::call_once(installed, [] {
+    // A process that has loaded HSL's own MA27 into Ipopt keeps it (it pivots, so it serves as well).
+    if (LSL_isMA27available() == 0)
+      LSL_setMA27(kkt_ldl_ma27::analyse, kkt_ldl_ma27::factorize, kkt_ldl_ma27::solve, kkt_ldl_ma27::defaults);
+  });
+}
+
+KktConstraintRowsHint::KktConstraintRowsHint(int constraint_count) : previous_(constraint_rows_hint) {
+  constraint_rows_hint = constraint_count;
+}
+
+KktConstraintRowsHint::~KktConstraintRowsHint() { constraint_rows_hint = previous_; }
+
+}  // namespace toptraj::detail

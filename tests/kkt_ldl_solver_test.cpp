@@ -1,0 +1,316 @@
+// SuiteSparse's factorization in MA27's calling convention (src/nlp/ipopt/kkt_ldl_solver.*), called as Ipopt
+// calls it, against dense linear algebra: solutions, the number of negative eigenvalues (Ipopt's inertia
+// test), singularity, duplicate entries, and the space protocol.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "nlp/ipopt/kkt_ldl_solver.hpp"
+#include "test_support.hpp"
+
+namespace toptraj::detail {
+namespace {
+
+// A symmetric matrix as Ipopt hands it over: triplets with indices from 1.
+struct Triplets {
+  int n = 0;
+  std::vector<int> rows, columns;
+  std::vector<double> values;
+  void add(int row, int column, double value) {
+    rows.push_back(row + 1);
+    columns.push_back(column + 1);
+    values.push_back(value);
+  }
+  Eigen::MatrixXd dense() const {
+    Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(n, n);
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const int i = rows[k] - 1, j = columns[k] - 1;
+      matrix(i, j) += values[k];
+      if (i != j) matrix(j, i) += values[k];
+    }
+    return matrix;
+  }
+};
+
+// The calls of Ipopt's MA27 interface (IpMa27TSolverInterface): analyse, allocate what INFO(5)/INFO(6) ask for,
+// factorize (enlarging the arrays when asked), solve.
+struct Ma27Session {
+  int icntl[30];
+  double cntl[5];
+  int info[20];
+  int n = 0, nz = 0, steps = 0, work_size = 0;
+  std::vector<int> keep, iw, iw1;
+  std::vector<double> a;
+
+  int analyse(const Triplets& matrix) {
+    kkt_ldl_ma27::defaults(icntl, cntl);
+    cntl[0] = 1e-8;  // Ipopt's ma27_pivtol
+    n = matrix.n;
+    nz = static_cast<int>(matrix.values.size());
+    keep.assign(3 * static_cast<std::size_t>(std::max(n, 1)), 0);
+    iw.assign(2 * (2 * static_cast<std::size_t>(nz) + 3 * static_cast<std::size_t>(std::max(n, 1)) + 1), 0);
+    iw1.assign(2 * static_cast<std::size_t>(std::max(n, 1)), 0);
+    int iw_size = static_cast<int>(iw.size()), iflag = 0;
+    double operations = 0.0;
+    kkt_ldl_ma27::analyse(&n, &nz, matrix.rows.data(), matrix.columns.data(), iw.data(), &iw_size, keep.data(),
+                          iw1.data(), &steps, &iflag, icntl, cntl, info, &operations);
+    if (info[0] == 0) {
+      iw.assign(static_cast<std::size_t>(info[5]), -7);  // uninitialized, as new[] gives it
+      a.assign(static_cast<std::size_t>(std::max(nz, info[4])), -7.0);
+    }
+    return info[0];
+  }
+
+  int factorize(const Triplets& matrix) {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      std::copy(matrix.values.begin(), matrix.values.end(), a.begin());
+      int a_size = static_cast<int>(a.size()), iw_size = static_cast<int>(iw.size());
+      kkt_ldl_ma27::factorize(&n, &nz, matrix.rows.data(), matrix.columns.data(), a.data(), &a_size, iw.data(),
+                              &iw_size, keep.data(), &steps, &work_size, iw1.data(), icntl, cntl, info);
+      if (info[0] == -3) iw.assign(static_cast<std::size_t>(2 * info[1]), -7);
+      else if (info[0] == -4) a.assign(static_cast<std::size_t>(2 * info[1]), -7.0);
+      else return info[0];
+    }
+    return info[0];
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) {
+    Eigen::VectorXd solution = rhs;
+    std::vector<double> work(static_cast<std::size_t>(work_size));
+    int a_size = static_cast<int>(a.size()), iw_size = static_cast<int>(iw.size());
+    kkt_ldl_ma27::solve(&n, a.data(), &a_size, iw.data(), &iw_size, work.data(), &work_size, solution.data(),
+                        iw1.data(), &steps, icntl, cntl);
+    return solution;
+  }
+};
+
+int negative_eigenvalues(const Eigen::MatrixXd& matrix) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(matrix);
+  return static_cast<int>((eigen.eigenvalues().array() < 0.0).count());
+}
+
+// A random KKT system [H + Sigma, J'; J, -delta I]: H a random symmetric band, Sigma > 0 on most variables
+// (barrier terms, up to `barrier_range` decades either side of 1), J a random sparse Jacobian in which every
+// row has an entry, delta 0 or small (Ipopt's constraint regularization). Lower triangle only. With
+// `convex`, H + Sigma is diagonally dominant (so the system is quasi-definite); otherwise H's diagonal is
+// often zero (linear variables) and H + Sigma indefinite.
+Triplets random_kkt(std::mt19937_64& rng, int variables, int constraints, bool regularized, bool convex,
+                    double barrier_range) {
+  std::uniform_real_distribution<double> value(-1.0, 1.0), decades(-barrier_range, barrier_range);
+  std::bernoulli_distribution coin(0.5), rare(0.15);
+  Triplets matrix;
+  matrix.n = variables + constraints;
+  for (int i = 0; i < variables; ++i) {
+    double diagonal = convex ? 2.5 : (coin(rng) ? value(rng) : 0.0);
+    if (convex || !rare(rng)) diagonal += std::pow(10.0, decades(rng));
+    matrix.add(i, i, diagonal);
+    if (i + 1 < variables && coin(rng)) matrix.add(i + 1, i, value(rng));
+  }
+  for (int c = 0; c < constraints; ++c) {
+    const int row = variables + c;
+    std::uniform_int_distribution<int> column(0, variables - 1);
+    const int entries = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < entries; ++e) matrix.add(row, column(rng), value(rng) + (coin(rng) ? 2.0 : -2.0));
+    matrix.add(row, row, regularized ? -1e-8 : 0.0);
+  }
+  return matrix;
+}
+
+struct RandomKktOutcome {
+  int nonsingular = 0;       // draws whose dense LU has full rank
+  int factorized = 0;        // of those, factorized without a zero pivot
+  int right_inertia = 0;     // of those, with the dense eigenvalues' count of negatives
+  int accurate = 0;          // of those, residual within 1e-8 relative (after one refinement step)
+};
+
+RandomKktOutcome solve_random_kkt_systems(int cases, bool convex, bool always_regularized, double barrier_range,
+                                          std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  RandomKktOutcome outcome;
+  for (int trial = 0; trial < cases; ++trial) {
+    const int variables = 2 + static_cast<int>(rng() % 30);
+    const int constraints = 1 + static_cast<int>(rng() % variables);
+    const Triplets matrix =
+        random_kkt(rng, variables, constraints, always_regularized || trial % 2 == 1, convex, barrier_range);
+    const Eigen::MatrixXd dense = matrix.dense();
+    if (Eigen::FullPivLU<Eigen::MatrixXd>(dense).rank() < matrix.n) continue;
+    ++outcome.nonsingular;
+    const KktConstraintRowsHint hint(constraints);
+    Ma27Session session;
+    EXPECT_EQ(session.analyse(matrix), 0);
+    const int flag = session.factorize(matrix);
+    EXPECT_TRUE(flag == 0 || flag == 3) << "flag " << flag;
+    if (flag != 0) continue;
+    ++outcome.factorized;
+    if (session.info[14] == negative_eigenvalues(dense)) ++outcome.right_inertia;
+    Eigen::VectorXd rhs(matrix.n);
+    for (int i = 0; i < matrix.n; ++i) rhs[i] = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+    Eigen::VectorXd solution = session.solve(rhs);
+    solution += session.solve(rhs - dense * solution);  // one step of iterative refinement, as Ipopt does
+    if ((dense * solution - rhs).norm() <= 1e-8 * (dense.norm() * solution.norm() + rhs.norm())) ++outcome.accurate;
+  }
+  return outcome;
+}
+
+TEST(KktLdlSolver, SolvesQuasiDefiniteSystemsExactlyWithTheirInertia) {
+  // H + Sigma positive definite, constraint block -delta I < 0: any symmetric ordering has an LDL' factor
+  // (Vanderbei 1995, "Symmetric quasidefinite matrices"), with one negative pivot per constraint row.
+  const int cases = testing::long_tests() ? 4000 : 400;
+  const RandomKktOutcome outcome = solve_random_kkt_systems(cases, true, true, 4.0, 20261215);
+  EXPECT_EQ(outcome.nonsingular, cases);
+  EXPECT_EQ(outcome.factorized, outcome.nonsingular);
+  EXPECT_EQ(outcome.right_inertia, outcome.factorized);
+  EXPECT_EQ(outcome.accurate, outcome.factorized);
+}
+
+TEST(KktLdlSolver, IndefiniteInteriorPointSystemsMostlySolveAndNeverReportAWrongSuccessSilently) {
+  // Without pivoting an indefinite system can meet a zero pivot (reported: Ipopt regularizes; e.g. an
+  // unregularized constraint row whose variables' eliminations cancel) or lose accuracy (Ipopt's residual test
+  // sees it; the adapter then retries with MUMPS). The figures are printed; the bounds are floors below them.
+  const int cases = testing::long_tests() ? 4000 : 400;
+  const RandomKktOutcome outcome = solve_random_kkt_systems(cases, false, false, 8.0, 42);
+  EXPECT_GT(outcome.nonsingular, cases * 2 / 5);  // the random Jacobians are often rank deficient
+  EXPECT_GT(outcome.factorized, outcome.nonsingular * 9 / 10);
+  EXPECT_GT(outcome.right_inertia, outcome.factorized * 9 / 10);
+  EXPECT_GT(outcome.accurate, outcome.factorized * 8 / 10);
+  std::printf("indefinite draws: %d nonsingular, %d factorized, %d right inertia, %d accurate\n",
+              outcome.nonsingular, outcome.factorized, outcome.right_inertia, outcome.accurate);
+}
+
+TEST(KktLdlSolver, ConstraintRowsWithZeroDiagonalAreEliminatedAfterAVariable) {
+  // [[2, 1], [1, 0]]: a variable and its constraint; pivoting on the constraint first would divide by zero.
+  Triplets matrix;
+  matrix.n = 2;
+  matrix.add(1, 1, 0.0);
+  matrix.add(0, 0, 2.0);
+  matrix.add(1, 0, 1.0);
+  for (int hint_rows : {0, 1}) {
+    const KktConstraintRowsHint hint(hint_rows);
+    Ma27Session session;
+    ASSERT_EQ(session.analyse(matrix), 0);
+    ASSERT_EQ(session.factorize(matrix), 0) << "hint " << hint_rows;
+    EXPECT_EQ(session.info[14], 1);
+    const Eigen::VectorXd solution = session.solve(Eigen::Vector2d(3.0, 1.0));
+    EXPECT_NEAR(solution[0], 1.0, 1e-15);
+    EXPECT_NEAR(solution[1], 1.0, 1e-15);
+  }
+}
+
+TEST(KktLdlSolver, AFreeVariableAndItsConstraintBothWithZeroDiagonalFollowAThirdRow) {
+  // Rows: a bounded variable x (diagonal 4), a free variable y (diagonal 0), a constraint x + y = b (diagonal 0).
+  // Only after x is eliminated can the constraint, then y, be pivoted on.
+  Triplets matrix;
+  matrix.n = 3;
+  matrix.add(1, 1, 0.0);
+  matrix.add(2, 2, 0.0);
+  matrix.add(0, 0, 4.0);
+  matrix.add(2, 0, 1.0);
+  matrix.add(2, 1, 1.0);
+  const KktConstraintRowsHint hint(1);
+  Ma27Session session;
+  ASSERT_EQ(session.analyse(matrix), 0);
+  ASSERT_EQ(session.factorize(matrix), 0);
+  EXPECT_EQ(session.info[14], negative_eigenvalues(matrix.dense()));
+  const Eigen::Vector3d rhs(1.0, 2.0, 3.0);
+  EXPECT_LT((matrix.dense() * session.solve(rhs) - rhs).norm(), 1e-14);
+}
+
+TEST(KktLdlSolver, DuplicateAndTransposedEntriesAreSummedAsMa27SumsThem) {
+  Triplets split, whole;
+  split.n = whole.n = 3;
+  whole.add(0, 0, 3.0);
+  whole.add(1, 1, 5.0);
+  whole.add(2, 2, -2.0);
+  whole.add(1, 0, 1.5);
+  whole.add(2, 1, 0.5);
+  split.add(0, 0, 1.0);
+  split.add(0, 0, 2.0);
+  split.add(1, 1, 5.0);
+  split.add(2, 2, -2.0);
+  split.add(1, 0, 1.0);
+  split.add(0, 1, 0.5);  // the same entry, given in the upper triangle
+  split.add(2, 1, 0.5);
+  ASSERT_EQ(split.dense(), whole.dense());
+  Ma27Session session;
+  ASSERT_EQ(session.analyse(split), 0);
+  ASSERT_EQ(session.factorize(split), 0);
+  const Eigen::Vector3d rhs(1.0, -1.0, 2.0);
+  const Eigen::Vector3d expected = whole.dense().lu().solve(rhs);
+  EXPECT_LT((session.solve(rhs) - expected).norm(), 1e-14);
+  EXPECT_EQ(session.info[14], 1);
+}
+
+TEST(KktLdlSolver, ASingularMatrixIsReportedAsRankDeficient) {
+  Triplets matrix;  // [[1, 1], [1, 1]]
+  matrix.n = 2;
+  matrix.add(0, 0, 1.0);
+  matrix.add(1, 1, 1.0);
+  matrix.add(1, 0, 1.0);
+  Ma27Session session;
+  ASSERT_EQ(session.analyse(matrix), 0);
+  EXPECT_EQ(session.factorize(matrix), 3);
+}
+
+TEST(KktLdlSolver, RefactorizingNewValuesOfTheSameStructureReusesTheAnalysis) {
+  std::mt19937_64 rng(7);
+  Triplets matrix = random_kkt(rng, 20, 8, true, false, 4.0);
+  const KktConstraintRowsHint hint(8);
+  Ma27Session session;
+  ASSERT_EQ(session.analyse(matrix), 0);
+  for (int round = 0; round < 5; ++round) {
+    for (double& value : matrix.values) value *= 1.0 + 0.1 * round;
+    const Eigen::MatrixXd dense = matrix.dense();
+    if (Eigen::FullPivLU<Eigen::MatrixXd>(dense).rank() < matrix.n) continue;
+    ASSERT_EQ(session.factorize(matrix), 0) << "round " << round;
+    EXPECT_EQ(session.info[14], negative_eigenvalues(dense));
+    const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(matrix.n, -1.0, 1.0);
+    EXPECT_LT((dense * session.solve(rhs) - rhs).norm(), 1e-8 * dense.norm());
+  }
+}
+
+TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {
+  std::mt19937_64 rng(11);
+  const Triplets matrix = random_kkt(rng, 12, 5, true, false, 4.0);
+  const KktConstraintRowsHint hint(5);
+  Ma27Session session;
+  ASSERT_EQ(session.analyse(matrix), 0);
+  const auto factorize_once = [&] {
+    std::copy(matrix.values.begin(), matrix.values.end(), session.a.begin());
+    int a_size = static_cast<int>(session.a.size()), iw_size = static_cast<int>(session.iw.size());
+    kkt_ldl_ma27::factorize(&session.n, &session.nz, matrix.rows.data(), matrix.columns.data(), session.a.data(),
+                            &a_size, session.iw.data(), &iw_size, session.keep.data(), &session.steps,
+                            &session.work_size, session.iw1.data(), session.icntl, session.cntl, session.info);
+    return session.info[0];
+  };
+  const std::size_t integers = session.iw.size(), reals = session.a.size();
+  session.iw.assign(integers / 2, 0);
+  ASSERT_EQ(factorize_once(), -3);
+  session.iw.assign(static_cast<std::size_t>(session.info[1]), 0);
+  session.a.assign(std::max<std::size_t>(matrix.values.size(), reals / 2), 0.0);
+  ASSERT_EQ(factorize_once(), -4);
+  session.a.assign(static_cast<std::size_t>(session.info[1]), 0.0);
+  ASSERT_EQ(factorize_once(), 0);
+  const Eigen::MatrixXd dense = matrix.dense();
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Ones(matrix.n);
+  EXPECT_LT((dense * session.solve(rhs) - rhs).norm(), 1e-8 * dense.norm());
+}
+
+TEST(KktLdlSolver, BadDimensionsAndIndicesAreRefusedByTheAnalysis) {
+  Triplets matrix;
+  matrix.n = 2;
+  matrix.add(0, 0, 1.0);
+  matrix.rows.push_back(3);  // out of range
+  matrix.columns.push_back(1);
+  matrix.values.push_back(1.0);
+  Ma27Session session;
+  EXPECT_EQ(session.analyse(matrix), 1);
+  Triplets empty;
+  EXPECT_EQ(session.analyse(empty), -1);
+}
+
+}  // namespace
+}  // namespace toptraj::detail
