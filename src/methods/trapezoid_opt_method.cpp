@@ -101,7 +101,7 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
       parts.cold_variables = nlp->cold_start();
       parts.adaptive_barrier = adaptive_barrier;
       // Not unpivoted_kkt_factorization: with SuiteSparse's rounding instead of MUMPS' this NLP ended in other,
-      // longer local optima on 19 of 334 bundled problems (docs/performance.md).
+      // 2.5 % longer local optima on 2 of 334 bundled problems (docs/performance.md).
       parts.checked_solution = [&problem, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
         // The closed form re-times the solver's waypoint velocities: each segment as short as they allow.
         return checked_trajectory(problem, [&] {
