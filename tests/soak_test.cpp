@@ -7,6 +7,8 @@
 #include <iostream>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "soak/sampled_check.hpp"
 #include "soak/soak_problems.hpp"
@@ -160,16 +162,42 @@ TEST(SoakStatus, NumbersAreGrouped) {
   EXPECT_EQ(status_group("law 3(b)"), "law #(b)");
 }
 
+// Soak problems of seed 1 (combined and near-collinear kinds, tolerances 2.6e-9 and 2.4e-10) on which blend-opt
+// falls back (Restoration_Failed) with and without its rescaled corner variables (docs/blend-opt.md): the rescaled
+// run alone ended at longer points (5.29 s, 11.55 s) than the unscaled one (below, measured on main at b2bee6e,
+// before the rescaling), so a rescaled fallback is repeated unscaled and the shorter answer kept.
+TEST(Soak, BlendOptRescaledFallbacksAreNoLongerThanUnscaledOnes) {
+  const std::vector<std::pair<std::int64_t, double>> unscaled_fallbacks = {
+      {259, 5.1425813659383746}, {441, 9.4011488296879442}};
+  SolveOptions options;
+  options.max_solve_time = 300.0;  // both runs, whatever the machine's load
+  for (const auto& [index, unscaled] : unscaled_fallbacks) {
+    const SolveResult result = solve(draw_soak_problem(1, index).problem, "blend-opt", options);
+    ASSERT_TRUE(result.is_usable()) << index << ": " << result.status;
+    EXPECT_LE(result.trajectory.duration(), unscaled * (1.0 + 1e-9)) << index << ": " << result.status;
+  }
+}
+
 // The seeded subset of the soak that the default suite runs (the full counts: docs/reliability.md): 10^4
 // problems (10^5 in the long run) for the closed-form methods, one block in 20 for blend-fixed (ten times
 // slower than the others) and one in 100 for each NLP method (Ipopt runs one at a time), so that it stays
-// well under a minute on 2 cores.
+// well under a minute on 2 cores. Under a sanitizer (scripts/sanitize.sh, which .ci/run runs) every method runs
+// on one block in ten of that (1,000 problems for the closed-form methods, 50 for blend-fixed, 10 for each NLP
+// method): the instrumented build is several times slower and .ci/run must stay within 30 minutes.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSanitizerStride = 10;
+#else
+constexpr int kSanitizerStride = 1;
+#endif
+
 TEST(Soak, SeededSubsetHasNoViolation) {
   SoakOptions options;
   options.seed = 20261215;
   options.count = long_run() ? 100000 : 10000;
-  options.nlp_stride = 100;
-  options.method_strides = {{"blend-fixed", 20}};
+  options.nlp_stride = 100 * kSanitizerStride;
+  for (const MethodInfo& info : available_methods())
+    if (const std::string name(info.name); !uses_nlp(name)) options.method_strides[name] = kSanitizerStride;
+  options.method_strides["blend-fixed"] = 20 * kSanitizerStride;
   options.threads = 2;
   const Tally tally = run_soak(options);
   std::cout << tally_markdown(tally);

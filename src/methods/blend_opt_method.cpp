@@ -3,6 +3,7 @@
 // member that passes the exact check and is never longer than the warm start (methods/nlp_method.hpp).
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 #include <memory>
 #include <optional>
@@ -109,39 +110,58 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   if (!warm) return method_failure("no feasible warm start: " + why);
   const BlendedPlan warm_plan = warm->plan;
   const bool near_optimal = warm->near_optimal;
-  return run_nlp_method(std::move(warm->checked), [&] {
-    auto blend = std::make_unique<BlendNlp>(problem, warm_plan);
-    const BlendNlp& formulation = *blend;
-    NlpMethodParts parts;
-    parts.warm_variables = formulation.variables_from_plan(warm_plan);
-    parts.cold_variables = formulation.cold_start();
-    parts.near_optimal_start = near_optimal;
-    // Measured on the bundled sets: the same durations as with MUMPS (docs/performance.md).
-    parts.unpivoted_kkt_factorization = true;
-    // Corners at tolerances far below the segment lengths have variables orders of magnitude below the
-    // others; the solver then sees them rescaled to about 1 (blend_nlp.hpp, variable_scales()). Elsewhere every
-    // scale is 1 and the solver gets the formulation itself.
-    std::vector<double> scales = formulation.variable_scales();
-    const VariableScaledNlp* rescaled = nullptr;
-    if (std::any_of(scales.begin(), scales.end(), [](double scale) { return scale != 1.0; })) {
-      auto scaled = std::make_unique<VariableScaledNlp>(std::move(blend), std::move(scales));
-      parts.warm_variables = scaled->scaled(parts.warm_variables);
-      parts.cold_variables = scaled->scaled(parts.cold_variables);
-      rescaled = scaled.get();
-      parts.nlp = std::move(scaled);
-    } else {
-      parts.nlp = std::move(blend);
-    }
-    parts.checked_solution = [&problem, &formulation, rescaled](std::span<const double> y, std::string& rejected) {
-      const std::vector<double> x = rescaled ? rescaled->unscaled(y) : std::vector<double>(y.begin(), y.end());
-      BlendedPlan plan;
-      std::optional<CheckedTrajectory> checked;
-      if (rejected = formulation.repaired_plan(x, plan); rejected.empty())
-        if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) checked = std::move(repaired->checked);
-      return checked;
-    };
-    return parts;
-  }, options);
+  bool rescaled = false;  // whether the last attempt's solver saw rescaled variables
+  auto attempt = [&](CheckedTrajectory checked, bool rescale, const SolveOptions& run_options) {
+    return run_nlp_method(std::move(checked), [&] {
+      auto blend = std::make_unique<BlendNlp>(problem, warm_plan);
+      const BlendNlp& formulation = *blend;
+      NlpMethodParts parts;
+      parts.warm_variables = formulation.variables_from_plan(warm_plan);
+      parts.cold_variables = formulation.cold_start();
+      parts.near_optimal_start = near_optimal;
+      // Measured on the bundled sets: the same durations as with MUMPS (docs/performance.md).
+      parts.unpivoted_kkt_factorization = true;
+      // Corners at tolerances far below the segment lengths have variables orders of magnitude below the
+      // others; the solver then sees them rescaled to about 1 (blend_nlp.hpp, variable_scales()). Elsewhere
+      // every scale is 1 and the solver gets the formulation itself.
+      std::vector<double> scales = formulation.variable_scales();
+      const VariableScaledNlp* scaled_nlp = nullptr;
+      rescaled = rescale && std::any_of(scales.begin(), scales.end(), [](double scale) { return scale != 1.0; });
+      if (rescaled) {
+        auto scaled = std::make_unique<VariableScaledNlp>(std::move(blend), std::move(scales));
+        parts.warm_variables = scaled->scaled(parts.warm_variables);
+        parts.cold_variables = scaled->scaled(parts.cold_variables);
+        scaled_nlp = scaled.get();
+        parts.nlp = std::move(scaled);
+      } else {
+        parts.nlp = std::move(blend);
+      }
+      parts.checked_solution = [&problem, &formulation, scaled_nlp](std::span<const double> y, std::string& rejected) {
+        const std::vector<double> x = scaled_nlp ? scaled_nlp->unscaled(y) : std::vector<double>(y.begin(), y.end());
+        BlendedPlan plan;
+        std::optional<CheckedTrajectory> checked;
+        if (rejected = formulation.repaired_plan(x, plan); rejected.empty())
+          if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) checked = std::move(repaired->checked);
+        return checked;
+      };
+      return parts;
+    }, run_options);
+  };
+  const auto started = std::chrono::steady_clock::now();
+  MethodOutcome first = attempt(warm->checked, true, options);
+  if (first.termination != Termination::fallback || !rescaled) return first;
+  // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
+  // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
+  SolveOptions second_options = options;
+  second_options.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (second_options.max_solve_time <= 0.0) return first;
+  MethodOutcome second = attempt(std::move(warm->checked), false, second_options);
+  const bool second_better = second.trajectory.duration() < first.trajectory.duration() ||
+                             (second.trajectory.duration() == first.trajectory.duration() &&
+                              second.termination == Termination::success);
+  MethodOutcome& used = second_better ? second : first;
+  add_attempt_cost(used.nlp, (second_better ? first : second).nlp);
+  return std::move(used);
 }
 
 }  // namespace toptraj::detail

@@ -217,4 +217,14 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
   return outcome_of(Termination::success, "ok", std::move(*solved), statistics);
 }
 
+void add_attempt_cost(NlpStatistics& used, const NlpStatistics& other) {
+  used.iterations += other.iterations;
+  for (auto [total, part] : {std::pair{&used.warm_iterations, other.warm_iterations},
+                             std::pair{&used.cold_iterations, other.cold_iterations}})
+    if (part >= 0) *total = std::max(*total, 0) + part;
+  for (auto [total, part] : {std::pair{&used.warm_solve_time_ms, other.warm_solve_time_ms},
+                             std::pair{&used.cold_solve_time_ms, other.cold_solve_time_ms}})
+    if (part >= 0.0) *total = std::max(*total, 0.0) + part;
+}
+
 }  // namespace toptraj::detail

@@ -72,4 +72,8 @@ const NlpBackend& nlp_backend(const SolveOptions& options, const SparseNlp& nlp,
 MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMethodParts()>& build_parts,
                              const SolveOptions& options);
 
+/// Adds the iterations and solve times of `other`, another attempt at the same problem, to `used`, the statistics
+/// of the attempt whose answer is returned, so that both attempts' cost is reported.
+void add_attempt_cost(NlpStatistics& used, const NlpStatistics& other);
+
 }  // namespace toptraj::detail

@@ -125,15 +125,7 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
                                 second.trajectory.duration() <= first.trajectory.duration()
                             ? second
                             : first;
-  const MethodOutcome& other = &used == &second ? first : second;
-  // Both attempts' cost is reported.
-  used.nlp.iterations += other.nlp.iterations;
-  for (auto [total, part] : {std::pair{&used.nlp.warm_iterations, other.nlp.warm_iterations},
-                             std::pair{&used.nlp.cold_iterations, other.nlp.cold_iterations}})
-    if (part >= 0) *total = std::max(*total, 0) + part;
-  for (auto [total, part] : {std::pair{&used.nlp.warm_solve_time_ms, other.nlp.warm_solve_time_ms},
-                             std::pair{&used.nlp.cold_solve_time_ms, other.nlp.cold_solve_time_ms}})
-    if (part >= 0.0) *total = std::max(*total, 0.0) + part;
+  add_attempt_cost(used.nlp, (&used == &second ? first : second).nlp);
   return std::move(used);
 }
 
