@@ -17,9 +17,11 @@ esac
 "$root/scripts/setup.sh"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-# -O1 with line tables: sanitizer reports name the line, and the build takes far less than -O3 would.
+# -O1 with line tables: sanitizer reports name the line, and the build takes far less than -O3 would. No Python
+# extension: an instrumented module in the uninstrumented /usr/bin/python3 aborts every python.test_* ("ASan
+# runtime does not come first in initial library list"); the C++ suite covers the library it wraps.
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DTOPTRAJ_SANITIZE="$sanitizers" -DTOPTRAJ_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+  -DTOPTRAJ_SANITIZE="$sanitizers" -DTOPTRAJ_BUILD_BENCHMARKS=OFF -DTOPTRAJ_PYTHON=OFF "${launcher[@]}" >/dev/null
 
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
