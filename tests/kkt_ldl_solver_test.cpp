@@ -167,7 +167,7 @@ TEST(KktLdlSolver, SolvesQuasiDefiniteSystemsExactlyWithTheirInertia) {
   EXPECT_EQ(outcome.accurate, outcome.factorized);
 }
 
-TEST(KktLdlSolver, IndefiniteInteriorPointSystemsMostlySolveAndNeverReportAWrongSuccessSilently) {
+TEST(KktLdlSolver, IndefiniteInteriorPointSystemsMostlyFactorizeWithTheirInertia) {
   // Without pivoting an indefinite system can meet a zero pivot (reported: Ipopt regularizes; e.g. an
   // unregularized constraint row whose variables' eliminations cancel) or lose accuracy (Ipopt's residual test
   // sees it; the adapter then retries with MUMPS). The figures are printed; the bounds are floors below them.
@@ -255,12 +255,13 @@ TEST(KktLdlSolver, ASingularMatrixIsReportedAsRankDeficient) {
   EXPECT_EQ(session.factorize(matrix), 3);
 }
 
-TEST(KktLdlSolver, RefactorizingNewValuesOfTheSameStructureReusesTheAnalysis) {
+TEST(KktLdlSolver, RefactorizingNewValuesOfTheSameStructureStaysExact) {
   std::mt19937_64 rng(7);
   Triplets matrix = random_kkt(rng, 20, 8, true, false, 4.0);
   const KktConstraintRowsHint hint(8);
   Ma27Session session;
   ASSERT_EQ(session.analyse(matrix), 0);
+  int compared = 0;
   for (int round = 0; round < 5; ++round) {
     for (double& value : matrix.values) value *= 1.0 + 0.1 * round;
     const Eigen::MatrixXd dense = matrix.dense();
@@ -269,7 +270,9 @@ TEST(KktLdlSolver, RefactorizingNewValuesOfTheSameStructureReusesTheAnalysis) {
     EXPECT_EQ(session.info[14], negative_eigenvalues(dense));
     const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(matrix.n, -1.0, 1.0);
     EXPECT_LT((dense * session.solve(rhs) - rhs).norm(), 1e-8 * dense.norm());
+    ++compared;
   }
+  EXPECT_EQ(compared, 5);  // every round's matrix is nonsingular for this seed
 }
 
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {
