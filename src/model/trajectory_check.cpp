@@ -106,7 +106,9 @@ double max_distance_from_line_segment(const Trajectory& trajectory, int piece, d
 
 // The bound of TrajectoryCheck::max_path_deviation: the trajectory is cut at its breakpoints and at the waypoint
 // times; each part is measured against the polyline segment timed there and its two neighbours (against every
-// segment when the waypoint times are not set), and the nearest of them counts.
+// segment when the waypoint times are not set), and the nearest of them counts. The segment timed there is
+// measured first, and a part closer to some segment than the largest distance so far cannot raise it, so the
+// other segments are not measured then (the same bound, found with about a third of the work).
 double max_path_deviation(const Trajectory& trajectory, const Problem& problem) {
   const int segments = problem.segment_count();
   if (segments < 1) return 0.0;
@@ -122,9 +124,14 @@ double max_path_deviation(const Trajectory& trajectory, const Problem& problem) 
       const double upper = timed && segment + 1 < segments ? std::clamp(times[segment + 1] - piece_start, lower, duration) : duration;
       const int first = timed ? std::max(0, segment - 1) : 0, last = timed ? std::min(segments - 1, segment + 1) : segments - 1;
       double nearest = std::numeric_limits<double>::infinity();
-      for (int k = first; k <= last && nearest > 0.0; ++k)
+      auto measure = [&](int k) {
         nearest = std::min(nearest, max_distance_from_line_segment(trajectory, piece, lower, upper, problem.waypoint(k),
                                                                    problem.waypoint(k + 1)));
+        return nearest > largest;  // false: this part cannot raise the bound
+      };
+      if (!timed || measure(segment))
+        for (int k = first; k <= last; ++k)
+          if ((!timed || k != segment) && !measure(k)) break;
       if (!(nearest <= largest)) largest = nearest;
       if (upper <= lower) break;
       lower = upper;
