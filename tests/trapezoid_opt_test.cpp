@@ -250,6 +250,19 @@ TEST(TrapezoidOpt, AFallbackIsRetriedWithTheAdaptiveBarrierUpdate) {
   EXPECT_EQ(result.nlp.iterations, result.nlp.warm_iterations);
 }
 
+TEST(TrapezoidOpt, ARunThatWanderedIsRetriedWithTheAdaptiveBarrierUpdate) {
+  // problems/stress/short-next-to-long (3 joints, 41 waypoints): with SuiteSparse's factorization the monotone
+  // update converges after 133 iterations to a local optimum of 95.910 s, shorter than the warm start, so no
+  // fallback; a run that long is retried with the adaptive update, which reaches 93.568 s, what MUMPS' runs reach
+  // (docs/trapezoid-opt.md).
+  const Problem problem =
+      load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "stress" / "short-next-to-long.json").problem.with_defaults();
+  const SolveResult result = solve_ok(problem);
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_NEAR(result.trajectory.duration(), 93.568047297, 1e-7);
+  EXPECT_GT(result.nlp.iterations, 200) << "both attempts' iterations";
+}
+
 TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {
   const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, 0.0);
   SolveOptions options;

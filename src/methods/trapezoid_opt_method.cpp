@@ -28,6 +28,11 @@ namespace {
 // the limits; the stop timing is tried as well.
 constexpr double kSplineVelocityFractions[] = {1.0, 0.7, 0.45, 0.25};
 
+// A monotone run that converges only after more iterations than this has left its warm start's neighbourhood
+// (the bundled problems' median is 28, their 99th percentile 55): its optimum is one of several it could reach,
+// so the adaptive update is tried as well and the shorter answer kept (docs/trapezoid-opt.md).
+constexpr int kWanderingIterations = 100;
+
 struct TimedVelocities {
   Eigen::MatrixXd velocities;
   WaypointVelocityTiming timing;
@@ -100,8 +105,10 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
       parts.warm_variables = nlp->variables_from_timing(start.velocities, start.timing);
       parts.cold_variables = nlp->cold_start();
       parts.adaptive_barrier = adaptive_barrier;
-      // Not unpivoted_kkt_factorization: with SuiteSparse's rounding instead of MUMPS' this NLP ended in other,
-      // 2.5 % longer local optima on 2 of 334 bundled problems (docs/performance.md).
+      // SuiteSparse's factorization: 4x (10 waypoints) to 2.5x (1,000) faster than MUMPS here. Its rounding led the
+      // monotone run on both short-next-to-long problems to another optimum, 2.5 % longer, after 133 iterations;
+      // the retry of a run that wandered (kWanderingIterations) finds MUMPS' one (docs/trapezoid-opt.md).
+      parts.unpivoted_kkt_factorization = true;
       parts.checked_solution = [&problem, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
         // The closed form re-times the solver's waypoint velocities: each segment as short as they allow.
         return checked_trajectory(problem, [&] {
@@ -114,9 +121,11 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
   };
   const auto started = std::chrono::steady_clock::now();
   MethodOutcome first = attempt(warm->checked, false, options);
-  if (first.termination != Termination::fallback) return first;
+  const bool wandered = first.nlp.iterations > kWanderingIterations;
+  if (first.termination != Termination::fallback && !wandered) return first;
   // The NLP is not convex: when the monotone barrier update ends in a fallback (most often a local optimum
-  // longer than the warm start), the adaptive update may find another optimum (docs/trapezoid-opt.md).
+  // longer than the warm start) or needed many iterations to converge, the adaptive update may find another,
+  // shorter optimum (docs/trapezoid-opt.md).
   SolveOptions second_options = options;
   second_options.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (second_options.max_solve_time <= 0.0) return first;
