@@ -59,7 +59,10 @@ mkdir -p "$source_copy"
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-build="$work/build"
+# The build folder inside the copy, as build/ is inside a work tree: with CCACHE_BASEDIR set above both, ccache
+# sees the same relative paths and compiles only what a mutation changed.
+build="$source_copy/build"
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$root")}"
 cmake -S "$source_copy" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTOPTRAJ_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
 cmake --build "$build" --parallel "$(nproc)" >/dev/null
 

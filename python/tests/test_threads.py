@@ -1,99 +1,81 @@
-"""solve() releases the GIL: Python threads solve in parallel.
+"""solve() from many Python threads: the answers are those of a serial run, bit for bit, and solve() releases the GIL.
 
-Two tests. The first is the issue's: two threads finish faster than one after the other. It needs a second
-core, so ctest gives this file both (PROCESSORS 2), but on a shared machine another program (or a CPU quota)
-can still take it. So each round also times a reference that certainly runs in parallel (SHA-256 of a large
-buffer, which CPython hashes with the GIL released), and the test compares the fastest of several
-interleaved rounds (a busy core only slows a round down) with a clear margin: two threads at most 0.75 of
-the serial time, where 0.5 is ideal and one thread at a time gives 1.0; it tries up to three times. It fails
-when the reference clearly ran in parallel (0.65) and the solves never did. When the reference got no second
-core either, speed cannot show anything and the test warns; the second test decides then.
-It does not depend on the load: while one thread is inside solve(), another Python thread must make
-progress, which is impossible while the first holds the GIL.
+Correctness only, no timing: how much faster two threads are depends on the machine's load and belongs in a
+benchmark. The first test has several threads solve different problems with every method at once, each thread
+in its own order, and compares every answer with the serial one (status, duration, breakpoints, every
+coefficient, the exact check's figures, the NLP iterations). The second shows that the GIL is released: while
+one thread is inside solve(), another Python thread makes progress, which is impossible while the first holds
+the GIL. (The C++ program concurrency_test does the same as the first with more problems, and under
+ThreadSanitizer in `ctest -L long`.)
 """
 
-import hashlib
 import threading
-import time
-import warnings
 
 import numpy as np
 
 import toptraj
+from conftest import LONG_TESTS
 
-# A 7-joint random walk: about 1.5 ms per closed-form solve on an idle core, so that thread start-up is noise.
-WALK = np.cumsum(np.random.default_rng(4602).uniform(-0.3, 0.3, size=(400, 7)), axis=0)
-PROBLEM = toptraj.Problem(WALK, velocity=[1.7, 1.7, 1.7, 2.2, 2.4, 3.1, 3.1], acceleration=[15, 7.5, 10, 12.5, 15, 20, 20],
-                          name="walk")
-CALLS_PER_THREAD = 30
-ROUNDS = 5
-ATTEMPTS = 3
-MARGIN = 0.75
-CLEAR_REFERENCE = 0.65  # a reference ratio this low shows that a second core was free
-BUFFER = bytes(2_000_000)
+THREADS = 4
 
 
-def solve_walk(method: str) -> None:
-    assert toptraj.solve(PROBLEM, method).usable
+def random_problems(count: int) -> list[toptraj.Problem]:
+    """Seeded random walks of 1 to 6 joints and 3 to 9 waypoints, with and without a tolerance."""
+    rng = np.random.default_rng(4602)
+    problems = []
+    for index in range(count):
+        joints = int(rng.integers(1, 7))
+        waypoints = np.cumsum(rng.uniform(-0.5, 0.5, size=(int(rng.integers(3, 10)), joints)), axis=0)
+        problems.append(toptraj.Problem(waypoints, velocity=rng.uniform(0.5, 3.0, size=joints),
+                                        acceleration=rng.uniform(2.0, 20.0, size=joints),
+                                        tolerance=[0.0, 1e-3, 0.05][index % 3], name=f"walk-{index}"))
+    return problems
 
 
-def hash_buffer(_: str) -> None:
-    hashlib.sha256(BUFFER).digest()
+def answer(problem: toptraj.Problem, method: str) -> tuple:
+    """Everything of a result that must not depend on the thread (not the wall-clock times)."""
+    result = toptraj.solve(problem, method)
+    fields = [result.status, result.termination, result.usable, result.duration, result.nlp.iterations]
+    if result.trajectory is not None:
+        trajectory = result.trajectory
+        fields.append(trajectory.breakpoints.tobytes())
+        fields.append(trajectory.waypoint_times.tobytes())
+        fields.extend(trajectory.piece_coefficients(piece).tobytes() for piece in range(trajectory.piece_count))
+    if result.check is not None:
+        fields.extend([result.check.max_velocity_ratio, result.check.max_acceleration_ratio,
+                       result.check.max_deviation, result.check.waypoint_deviations.tobytes()])
+    return tuple(fields)
 
 
-def serial_time(work, method: str) -> float:
-    start = time.perf_counter()
-    for _ in range(2 * CALLS_PER_THREAD):
-        work(method)
-    return time.perf_counter() - start
+def test_threads_solving_different_problems_with_every_method_match_the_serial_run_bit_for_bit():
+    jobs = [(problem, method) for problem in random_problems(12 if LONG_TESTS else 4) for method in toptraj.methods()]
+    serial = [answer(problem, method) for problem, method in jobs]
+    assert any(fields[2] for fields in serial), "no usable answer: the comparison would show nothing"
 
+    parallel = [[None] * len(jobs) for _ in range(THREADS)]
+    errors = []
+    barrier = threading.Barrier(THREADS)
 
-def two_threads_time(work, method: str) -> float:
-    barrier = threading.Barrier(3)
+    def run(thread: int) -> None:
+        try:
+            barrier.wait()
+            # Each thread in its own order, so that different problems and methods run at the same time.
+            for index in np.random.default_rng(thread).permutation(len(jobs)).tolist():
+                problem, method = jobs[index]
+                parallel[thread][index] = answer(problem, method)
+        except Exception as error:  # noqa: BLE001 - reported by the main thread
+            errors.append(error)
 
-    def run():
-        barrier.wait()
-        for _ in range(CALLS_PER_THREAD):
-            work(method)
-
-    threads = [threading.Thread(target=run) for _ in range(2)]
+    threads = [threading.Thread(target=run, args=(thread,)) for thread in range(THREADS)]
     for thread in threads:
         thread.start()
-    barrier.wait()
-    start = time.perf_counter()
     for thread in threads:
         thread.join()
-    return time.perf_counter() - start
-
-
-def fastest_ratios(method: str) -> tuple[float, float, float, float]:
-    """(solve ratio, reference ratio, serial solve time, two-thread solve time), fastest of ROUNDS."""
-    times = {work: ([], []) for work in (solve_walk, hash_buffer)}
-    for _ in range(ROUNDS):
-        for work, (serial, parallel) in times.items():
-            serial.append(serial_time(work, method))
-            parallel.append(two_threads_time(work, method))
-    ratios = {work: min(parallel) / min(serial) for work, (serial, parallel) in times.items()}
-    return ratios[solve_walk], ratios[hash_buffer], min(times[solve_walk][0]), min(times[solve_walk][1])
-
-
-def test_two_threads_finish_faster_than_one_after_the_other():
-    for method in ["trapezoid-stop", "blend"]:
-        attempts = []
-        for _ in range(ATTEMPTS):
-            attempts.append(fastest_ratios(method))
-            solve_ratio, reference_ratio, serial, parallel = attempts[-1]
-            if solve_ratio < MARGIN:
-                print(f"{method}: {2 * CALLS_PER_THREAD} solves in one thread {serial * 1e3:.1f} ms, in two threads "
-                      f"{parallel * 1e3:.1f} ms: ratio {solve_ratio:.2f} (reference {reference_ratio:.2f}), "
-                      f"attempt {len(attempts)}")
-                break
-        else:
-            summary = [(round(a[0], 2), round(a[1], 2)) for a in attempts]
-            # The reference clearly ran in parallel at some point, the solves never did: the GIL was not released.
-            assert min(a[1] for a in attempts) >= CLEAR_REFERENCE, f"{method}: (solve, reference) ratios {summary}"
-            warnings.warn(f"{method}: no second core was free in {ATTEMPTS} attempts ((solve, reference) ratios "
-                          f"{summary}): the speed-up was not measured")
+    assert not errors, errors
+    for thread in range(THREADS):
+        for index, (problem, method) in enumerate(jobs):
+            assert parallel[thread][index] is not None, f"thread {thread} did not solve job {index}"
+            assert parallel[thread][index] == serial[index], f"thread {thread}: {method} on {problem.name} differs"
 
 
 def test_other_python_threads_run_while_one_solves():
