@@ -28,5 +28,3 @@ foreach(test_file ${test_files})
   add_test(NAME python.${name}.long COMMAND ${command})
   set_tests_properties(python.${name}.long PROPERTIES LABELS long ENVIRONMENT "${environment};TOPTRAJ_LONG_TESTS=1")
 endforeach()
-# Two threads must beat one after the other: nothing else of ctest may run on the second core meanwhile.
-set_tests_properties(python.test_threads python.test_threads.long PROPERTIES PROCESSORS 2)
