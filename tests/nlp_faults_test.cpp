@@ -332,5 +332,25 @@ TEST(NlpFaults, RealBackEndsOutOfTimeFallBack) {
   }
 }
 
+// max_solve_time bounds NlpSolver::automatic's two runs together: once SLSQP has used up the time, no Ipopt run
+// is started (before, Ipopt got the whole limit again, so a solve could take twice max_solve_time).
+TEST(NlpFaults, SolverAutoStartsNoIpoptRunOnceSlsqpHasUsedUpTheTimeLimit) {
+  std::mt19937_64 rng(120310);
+  testing::RandomProblemOptions options;
+  options.min_joints = options.max_joints = 6;
+  options.min_waypoints = options.max_waypoints = 12;  // SLSQP answers in auto in about 3-7 ms, 1 ms is too short
+  const Problem problem = testing::random_problem(rng, options);
+  const SolveResult ample = solve(problem, "blend-opt");
+  ASSERT_EQ(ample.nlp.solver, "nlopt") << "auto must take SLSQP on this problem for the test to mean anything";
+  SolveOptions limited;
+  limited.max_solve_time = 1e-4;  // [s]; NLopt's run waits at least 1 ms, which leaves nothing for Ipopt
+  const SolveResult result = solve(problem, "blend-opt", limited);
+  EXPECT_EQ(result.nlp.solver, "nlopt") << result.status;
+  if (result.termination == Termination::fallback) {
+    EXPECT_TRUE(result.status.starts_with("fallback: nlopt returned ")) << result.status;
+  }
+  EXPECT_TRUE(result.check.passes(problem.with_defaults()));
+}
+
 }  // namespace
 }  // namespace toptraj

@@ -183,13 +183,18 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
       return std::nullopt;
     }
   };
+  const auto started = std::chrono::steady_clock::now();
   GuardedRun guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
   std::optional<CheckedTrajectory> solved = checked_point(guarded.run);
   double solve_time_ms = guarded.run.solve_time_ms;
+  // max_solve_time bounds both runs of NlpSolver::automatic together: Ipopt gets what SLSQP left, if anything.
+  SolveOptions remaining = options;
+  remaining.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic && backend != &ipopt_backend() &&
+      remaining.max_solve_time > 0.0 &&
       !(guarded.run.converged && solved && solved->duration <= warm.duration * (1.0 + kSlsqpAnswerSlack))) {
     backend = &ipopt_backend();  // SLSQP did not deliver the method's own answer
-    guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
+    guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, remaining);
     solved = checked_point(guarded.run);
     solve_time_ms += guarded.run.solve_time_ms;
   }
