@@ -12,6 +12,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 work="${TOPTRAJ_MUTANTS_DIR:-$root/build-mutants}"
 scope="${TOPTRAJ_MUTANTS_SCOPE:-suite}"
+jobs="${TOPTRAJ_MUTANTS_JOBS:-$(nproc)}"  # parallel build and ctest jobs
 
 # The test programs of each area, for the relevant scope.
 model_tests="trajectory_check_test trajectory_check_oracle_test polynomial_test problem_test validation_edges_test trajectory_test method_properties_test"
@@ -64,7 +65,17 @@ if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=cc
 build="$source_copy/build"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$root")}"
 cmake -S "$source_copy" -B "$build" -DCMAKE_BUILD_TYPE=Release -DTOPTRAJ_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
-cmake --build "$build" --parallel "$(nproc)" >/dev/null
+cmake --build "$build" --parallel "$jobs" >/dev/null
+
+# Without a mutation the tests must pass, or every mutation would count as killed.
+if [ "$scope" = relevant ]; then
+  for program in $(printf '%s\n' $model_tests $law_tests $nlp_tests | sort -u); do
+    if ! "$build/tests/$program" --gtest_brief=1 >"$work/baseline.$program.log" 2>&1; then
+      echo "mutants.sh: $program fails without a mutation (see $work/baseline.$program.log)" >&2
+      exit 2
+    fi
+  done
+fi
 
 report="$work/mutants.md"
 printf 'Scope: %s\n\n| mutation | file | what it does | result | killed by |\n|---|---|---|---|---|\n' "$scope" >"$report"
@@ -87,17 +98,17 @@ for entry in "${mutations[@]}"; do
   programs=""
   case "$area" in model) programs="$model_tests" ;; law) programs="$law_tests" ;; nlp) programs="$nlp_tests" ;; esac
   if [ "$scope" = suite ]; then
-    if ! cmake --build "$build" --parallel "$(nproc)" >"$work/$id.build.log" 2>&1; then
+    if ! cmake --build "$build" --parallel "$jobs" >"$work/$id.build.log" 2>&1; then
       result="killed"
       killer="does not compile"
-    elif ! (cd "$build" && ctest --parallel "$(nproc)" --label-exclude long --stop-on-failure >"$work/$id.test.log" 2>&1); then
+    elif ! (cd "$build" && ctest --parallel "$jobs" --label-exclude long --stop-on-failure >"$work/$id.test.log" 2>&1); then
       result="killed"
       killer="$(grep -E '\*\*\*Failed|\*\*\*Exception|\*\*\*Timeout' "$work/$id.test.log" | head -3 |
                 sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: ([^ ]+).*/\1/' | paste -sd, -)"
     fi
   else
     # shellcheck disable=SC2086
-    if ! cmake --build "$build" --parallel "$(nproc)" --target $programs >"$work/$id.build.log" 2>&1; then
+    if ! cmake --build "$build" --parallel "$jobs" --target $programs >"$work/$id.build.log" 2>&1; then
       result="killed"
       killer="does not compile"
     else
@@ -113,12 +124,15 @@ for entry in "${mutations[@]}"; do
     fi
   fi
   mv "$target.original" "$target"
+  # The copy kept the time of the backup, older than the mutant's objects: without this, make would keep the
+  # mutation compiled in for every later mutation of another file.
+  touch "$target"
   if [ "$result" = survived ] && [ -n "$equivalent" ]; then result="equivalent: $equivalent"; fi
   if [ "$result" = survived ]; then survivors=$((survivors + 1)); fi
   printf '| %s | %s | %s | %s | %s |\n' "$id" "$file" "$what" "$result" "$killer" >>"$report"
   echo "mutants.sh: $id: $result${killer:+ ($killer)}" >&2
 done
 # Leave the build matching the sources again.
-cmake --build "$build" --parallel "$(nproc)" >/dev/null
+cmake --build "$build" --parallel "$jobs" >/dev/null
 cat "$report"
 [ "$survivors" -eq 0 ]
