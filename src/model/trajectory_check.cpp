@@ -55,65 +55,103 @@ void add_product(const Row& first, const Row& second, double factor, SquareRow& 
     for (int b = 0; b < kCoefficientCount; ++b) sum[a + b] += factor * first[a] * second[b];
 }
 
-// Distance [rad] of `point` from the line segment [start, start + length direction] (a point when length is 0).
-double distance_to_line_segment(const Eigen::VectorXd& point, const Eigen::VectorXd& start, const Eigen::VectorXd& direction,
-                                double length) {
-  const double along = length > 0.0 ? std::clamp((point - start).dot(direction), 0.0, length) : 0.0;
-  return (point - start - along * direction).norm();
+// A segment of the waypoints' polyline: from `start`, `length` along the unit `direction` (zero when length is 0).
+struct LineSegment {
+  Eigen::VectorXd start, direction;
+  double length = 0.0;
+};
+
+LineSegment line_segment(const Eigen::VectorXd& start, const Eigen::VectorXd& end) {
+  LineSegment line{start, Eigen::VectorXd::Zero(start.size()), (end - start).norm()};
+  if (line.length > 0.0) line.direction = (end - start) / line.length;
+  return line;
 }
 
-// Largest distance [rad] of one piece over local times [lower, upper] from the line segment [start, end], exact up
-// to rounding. With g = q - start,
+// Distance [rad] of `point` from the line segment (a point when its length is 0).
+double distance_to_line_segment(const Eigen::VectorXd& point, const LineSegment& line) {
+  const double along = line.length > 0.0 ? std::clamp((point - line.start).dot(line.direction), 0.0, line.length) : 0.0;
+  return (point - line.start - along * line.direction).norm();
+}
+
+void evaluate_piece(const PieceCoefficients& coefficients, double tau, Eigen::VectorXd& point) {
+  for (int j = 0; j < point.size(); ++j) point(j) = evaluate_polynomial(joint_row(coefficients, j), tau);
+}
+
+// Largest distance [rad] of one piece over local times [lower, upper] from the line segment, exact up to
+// rounding. With g = q - start,
 // u the unit direction and p = g.u, the squared distance is |g|^2 - p^2 where 0 <= p <= L, |g|^2 before the
 // start and |g|^2 - 2 L p + L^2 after the end: polynomials of the local time. The maximum of the (continuous)
 // clamped distance lies at an end of the piece, where p crosses 0 or L, or at a stationary point of one of the
 // three; the distance is evaluated directly at every such candidate.
 double max_distance_from_line_segment(const Trajectory& trajectory, int piece, double lower, double upper,
-                                      const Eigen::VectorXd& start, const Eigen::VectorXd& end) {
+                                      const LineSegment& line, Eigen::VectorXd& point) {
   const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
-  const double length = (end - start).norm();
-  const Eigen::VectorXd direction = length > 0.0 ? Eigen::VectorXd((end - start) / length) : Eigen::VectorXd::Zero(start.size());
   Row projection{};
   SquareRow squared{};
   for (int j = 0; j < trajectory.joint_count(); ++j) {
     Row shifted = joint_row(coefficients, j);
-    shifted[0] -= start(j);
+    shifted[0] -= line.start(j);
     add_product(shifted, shifted, 1.0, squared);
-    for (int k = 0; k < kCoefficientCount; ++k) projection[k] += direction(j) * shifted[k];
+    for (int k = 0; k < kCoefficientCount; ++k) projection[k] += line.direction(j) * shifted[k];
   }
   SquareRow to_line = squared, beyond = squared;
   add_product(projection, projection, -1.0, to_line);
-  for (int k = 0; k < kCoefficientCount; ++k) beyond[k] -= 2.0 * length * projection[k];
-  beyond[0] += length * length;
+  for (int k = 0; k < kCoefficientCount; ++k) beyond[k] -= 2.0 * line.length * projection[k];
+  beyond[0] += line.length * line.length;
   std::vector<double> candidates{lower, upper};
   auto add = [&](const std::vector<double>& roots) { candidates.insert(candidates.end(), roots.begin(), roots.end()); };
   for (const SquareRow* polynomial : {&squared, &to_line, &beyond}) add(extremum_candidates(*polynomial, lower, upper));
-  if (length > 0.0) {
+  if (line.length > 0.0) {
     add(real_roots_in_interval(projection, lower, upper));
     Row past_end = projection;
-    past_end[0] -= length;
+    past_end[0] -= line.length;
     add(real_roots_in_interval(past_end, lower, upper));
   }
   double largest = 0.0;
-  Eigen::VectorXd point(trajectory.joint_count());
   for (double tau : candidates) {
-    for (int j = 0; j < trajectory.joint_count(); ++j) point(j) = evaluate_polynomial(joint_row(coefficients, j), tau);
-    const double distance = distance_to_line_segment(point, start, direction, length);
+    evaluate_piece(coefficients, tau, point);
+    const double distance = distance_to_line_segment(point, line);
     if (!(distance <= largest)) largest = distance;  // a NaN wins and stays
   }
   return largest;
 }
 
+// An upper bound of max_distance_from_line_segment, from the two ends alone. The distance is 1-Lipschitz in the
+// position, so at any time it is at most the distance at one end plus the path length to that end; the mean of
+// the two ends' bounds is at most the mean of their distances plus half the path length, and the path length is
+// at most (upper - lower) times the largest speed, which per joint is at most the sum of k |c_k| upper^(k-1)
+// (0 <= lower <= tau <= upper). Enlarged by a relative 1e-12 for its own rounding.
+double distance_bound_from_ends(const Trajectory& trajectory, int piece, double lower, double upper,
+                                const LineSegment& line, Eigen::VectorXd& point) {
+  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
+  double squared_speed = 0.0;
+  for (int j = 0; j < trajectory.joint_count(); ++j) {
+    double speed = 0.0, power = 1.0;
+    for (int k = 1; k < kCoefficientCount; ++k, power *= upper) speed += k * std::abs(coefficients(j, k)) * power;
+    squared_speed += speed * speed;
+  }
+  evaluate_piece(coefficients, lower, point);
+  const double at_lower = distance_to_line_segment(point, line);
+  evaluate_piece(coefficients, upper, point);
+  const double at_upper = distance_to_line_segment(point, line);
+  return 0.5 * (at_lower + at_upper + (upper - lower) * std::sqrt(squared_speed)) * (1.0 + 1e-12);
+}
+
 // The bound of TrajectoryCheck::max_path_deviation: the trajectory is cut at its breakpoints and at the waypoint
 // times; each part is measured against the polyline segment timed there and its two neighbours (against every
 // segment when the waypoint times are not set), and the nearest of them counts. The segment timed there is
-// measured first, and a part closer to some segment than the largest distance so far cannot raise it, so the
-// other segments are not measured then (the same bound, found with about a third of the work).
+// measured first; a part that is closer to some segment than the largest distance so far cannot raise it, so
+// neither its other segments nor, when its ends' bound (distance_bound_from_ends) already shows that, its exact
+// distance are measured (the same bound, with a fraction of the work).
 double max_path_deviation(const Trajectory& trajectory, const Problem& problem) {
   const int segments = problem.segment_count();
   if (segments < 1) return 0.0;
+  std::vector<LineSegment> lines;
+  lines.reserve(static_cast<std::size_t>(segments));
+  for (int k = 0; k < segments; ++k) lines.push_back(line_segment(problem.waypoint(k), problem.waypoint(k + 1)));
   const std::vector<double>& times = trajectory.waypoint_times();
   const bool timed = static_cast<int>(times.size()) == problem.waypoint_count();
+  Eigen::VectorXd point(trajectory.joint_count());
   double largest = 0.0;
   int segment = 0;  // the segment timed at the current part (timed only)
   for (int piece = 0; piece < trajectory.piece_count(); ++piece) {
@@ -124,10 +162,11 @@ double max_path_deviation(const Trajectory& trajectory, const Problem& problem) 
       const double upper = timed && segment + 1 < segments ? std::clamp(times[segment + 1] - piece_start, lower, duration) : duration;
       const int first = timed ? std::max(0, segment - 1) : 0, last = timed ? std::min(segments - 1, segment + 1) : segments - 1;
       double nearest = std::numeric_limits<double>::infinity();
-      auto measure = [&](int k) {
-        nearest = std::min(nearest, max_distance_from_line_segment(trajectory, piece, lower, upper, problem.waypoint(k),
-                                                                   problem.waypoint(k + 1)));
-        return nearest > largest;  // false: this part cannot raise the bound
+      auto measure = [&](int k) {  // false: this part cannot raise the bound
+        const double bound = distance_bound_from_ends(trajectory, piece, lower, upper, lines[k], point);
+        nearest = std::min(nearest, bound <= largest ? bound
+                                                     : max_distance_from_line_segment(trajectory, piece, lower, upper, lines[k], point));
+        return nearest > largest;
       };
       if (!timed || measure(segment))
         for (int k = first; k <= last; ++k)
