@@ -4,7 +4,7 @@
 // exact figures must never come out on the lenient side of the samples, and must agree with the refined
 // samples closely. Inputs: random multi-joint polynomial pieces (degree 0 to 5, discontinuous) with random
 // waypoints near them, and the trajectories every method returns on random multi-waypoint problems, each with
-// and without jerk limits.
+// and without jerk limits. The path deviation is sampled as its bound is defined (sampled_path_deviation).
 
 #include <gtest/gtest.h>
 
@@ -89,12 +89,56 @@ struct OracleFigures {
   double position_jump = 0.0, velocity_jump = 0.0, acceleration_jump = 0.0;
   double start_position_error = 0.0, start_velocity_error = 0.0, end_position_error = 0.0, end_velocity_error = 0.0;
   std::vector<SampledExtreme> deviations;  // one per waypoint; interior ones measured
+  SampledExtreme path_deviation{0.0, 0.0};
 };
 
 Eigen::VectorXd oracle_state(const Trajectory& trajectory, int piece, int order, double tau) {
   Eigen::VectorXd state(trajectory.joint_count());
   for (int j = 0; j < trajectory.joint_count(); ++j) state(j) = oracle_derivative(trajectory.piece_coefficients(piece), j, order, tau);
   return state;
+}
+
+// Distance of `point` from the polyline segment from waypoint k to waypoint k + 1.
+double distance_from_segment(const Eigen::VectorXd& point, const Problem& problem, int k) {
+  const Eigen::VectorXd from = problem.waypoints.col(k), to = problem.waypoints.col(k + 1);
+  const double squared_length = (to - from).squaredNorm();
+  const double along = squared_length > 0.0 ? std::clamp((point - from).dot(to - from) / squared_length, 0.0, 1.0) : 0.0;
+  return (point - (from + along * (to - from))).norm();
+}
+
+// TrajectoryCheck::max_path_deviation as its documentation defines it, sampled: every piece is cut at the
+// waypoint times inside it; each part's largest distance from a polyline segment is sampled for the segment
+// timed at the part's middle and its two neighbours (every segment without waypoint times), and the nearest
+// counts.
+SampledExtreme sampled_path_deviation(const Trajectory& trajectory, const Problem& problem) {
+  const int segments = problem.waypoint_count() - 1;
+  const std::vector<double>& times = trajectory.waypoint_times();
+  const bool timed = static_cast<int>(times.size()) == problem.waypoint_count();
+  SampledExtreme largest{0.0, 0.0};
+  for (int p = 0; p < trajectory.piece_count(); ++p) {
+    const double start = trajectory.piece_start_time(p), length = trajectory.piece_duration(p);
+    std::vector<double> cuts{0.0, length};
+    if (timed)
+      for (double time : times)
+        if (time - start > 0.0 && time - start < length) cuts.push_back(time - start);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+      const double lower = cuts[c], upper = cuts[c + 1];
+      int segment = 0;
+      while (timed && segment + 1 < segments && times[segment + 1] <= start + 0.5 * (lower + upper)) ++segment;
+      const int first = timed ? std::max(0, segment - 1) : 0, last = timed ? std::min(segments - 1, segment + 1) : segments - 1;
+      SampledExtreme nearest{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+      for (int k = first; k <= last; ++k) {
+        const SampledExtreme distance = sample_extreme(
+            [&](double tau) { return distance_from_segment(oracle_state(trajectory, p, 0, tau), problem, k); }, lower, upper, true);
+        nearest.coarse = std::min(nearest.coarse, distance.coarse);
+        nearest.refined = std::min(nearest.refined, distance.refined);
+      }
+      largest.coarse = std::max(largest.coarse, nearest.coarse);
+      largest.refined = std::max(largest.refined, nearest.refined);
+    }
+  }
+  return largest;
 }
 
 OracleFigures measure(const Trajectory& trajectory, const Problem& problem) {
@@ -161,6 +205,7 @@ OracleFigures measure(const Trajectory& trajectory, const Problem& problem) {
     }
     figures.deviations[i] = nearest;
   }
+  figures.path_deviation = sampled_path_deviation(trajectory, problem);
   return figures;
 }
 
@@ -204,6 +249,7 @@ void expect_check_matches_oracle(const Trajectory& trajectory, const Problem& pr
     max_deviation = std::max(max_deviation, oracle.deviations[i].refined);
   }
   expect_close("max_deviation", check.max_deviation, max_deviation, context);
+  expect_maximum("max_path_deviation", check.max_path_deviation, oracle.path_deviation, context);
 }
 
 // Random pieces of random degree, discontinuous at the breakpoints, and waypoints near the path.

@@ -158,7 +158,9 @@ double max_path_deviation(const Trajectory& trajectory, const Problem& problem) 
     const double piece_start = trajectory.piece_start_time(piece), duration = trajectory.piece_duration(piece);
     double lower = 0.0;
     while (lower < duration || (duration == 0.0 && lower == 0.0)) {
-      while (timed && segment + 1 < segments && times[segment + 1] <= piece_start + lower) ++segment;
+      // In the piece's local time, as `upper` below: a part that ended at a waypoint time starts the next segment
+      // (compared in absolute time, rounding could keep the segment, give an empty part, and skip the piece's rest).
+      while (timed && segment + 1 < segments && times[segment + 1] - piece_start <= lower) ++segment;
       const double upper = timed && segment + 1 < segments ? std::clamp(times[segment + 1] - piece_start, lower, duration) : duration;
       const int first = timed ? std::max(0, segment - 1) : 0, last = timed ? std::min(segments - 1, segment + 1) : segments - 1;
       double nearest = std::numeric_limits<double>::infinity();
