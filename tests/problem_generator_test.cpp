@@ -105,6 +105,30 @@ TEST(ProblemGenerator, SingleValuesAreExact) {
   }
 }
 
+TEST(ProblemGenerator, ManyJointsGetPathsThatMoveEveryJoint) {
+  // Beyond 10 joints the directions are normalized sums of uniform numbers (the unit ball is too small a part of
+  // the cube to draw in: at 18 joints the command took minutes, at 100 it never ended).
+  for (int joints : {11, 18, 100}) {
+    GeneratorOptions options = options_with(5, 3);
+    options.joints = {joints, joints};
+    options.waypoints = {50, 50};
+    for (const Problem& problem : generate_problems(options)) {
+      ASSERT_EQ(problem.joint_count(), joints);
+      EXPECT_LE(problem.waypoints.cwiseAbs().maxCoeff(), 2.8 + 1e-6) << problem.name;
+      Eigen::VectorXd largest_move = Eigen::VectorXd::Zero(joints);
+      for (int i = 1; i < problem.waypoint_count(); ++i) {
+        const Eigen::VectorXd step = problem.waypoint(i) - problem.waypoint(i - 1);
+        EXPECT_GT(step.norm(), 0.01) << problem.name << " waypoint " << i;
+        EXPECT_LT(step.norm(), 2.0 + 1e-5) << problem.name << " waypoint " << i;
+        // A direction concentrated on one joint would mean the normalization went wrong.
+        EXPECT_LT(step.cwiseAbs().maxCoeff(), 0.9 * step.norm() + 1e-6) << problem.name << " waypoint " << i;
+        largest_move = largest_move.cwiseMax(step.cwiseAbs());
+      }
+      EXPECT_GT(largest_move.minCoeff(), 0.0) << problem.name << ": a joint never moves";
+    }
+  }
+}
+
 TEST(ProblemGenerator, PathsLookLikeAPlannersOutput) {
   // Mostly short steps with an occasional long move; no repeated waypoints; heading persists.
   int short_steps = 0, long_steps = 0, steps = 0, turns_under_90_degrees = 0;

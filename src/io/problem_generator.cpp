@@ -26,6 +26,7 @@ constexpr double kLongMoveShare = 0.15;
 constexpr double kDirectionPersistence = 0.6;  // weight of the previous direction in the next one
 constexpr double kExactMinimumToleranceShare = 0.2;
 constexpr int kMaxJoints = 100;
+constexpr int kMaxBallRejectionJoints = 10;  // UniformSource::direction: 1 draw in 400 lands in the ball at 10
 constexpr int kMaxWaypoints = 100000;
 constexpr int kMaxCount = 100000;
 
@@ -47,13 +48,24 @@ class UniformSource {
     const int drawn = lower + static_cast<int>(unit() * (static_cast<double>(upper) - lower + 1.0));
     return std::min(drawn, upper);
   }
-  /// A uniformly distributed unit vector: a point drawn in the cube, kept if inside the unit ball, normalized.
+  /// A random unit vector. Up to kMaxBallRejectionJoints joints uniformly distributed: a point drawn in the cube,
+  /// kept if inside the unit ball, normalized. With more joints the ball fills too little of the cube (18 joints:
+  /// 3e-6 of it, 100 joints: 2e-70), so each coordinate is instead an approximately normal number, the sum of
+  /// 12 uniform numbers minus 6 (Irwin-Hall), and the vector normalized: nearly uniform on the sphere.
   Eigen::VectorXd direction(int size) {
     Eigen::VectorXd point(size);
     for (;;) {
-      for (int j = 0; j < size; ++j) point(j) = between(-1.0, 1.0);
+      if (size <= kMaxBallRejectionJoints) {
+        for (int j = 0; j < size; ++j) point(j) = between(-1.0, 1.0);
+      } else {
+        for (int j = 0; j < size; ++j) {
+          double sum = -6.0;
+          for (int k = 0; k < 12; ++k) sum += unit();
+          point(j) = sum;
+        }
+      }
       const double length = euclidean_norm(point);
-      if (length <= 1.0 && length > 1e-3) return point / length;
+      if ((length <= 1.0 || size > kMaxBallRejectionJoints) && length > 1e-3) return point / length;
     }
   }
   /// Sum of squares in joint order (Eigen's vectorized norm may sum in another order on another machine).
