@@ -53,6 +53,7 @@ struct NlpMethodParts {
   std::vector<double> cold_variables;  ///< the method's generic start
   bool adaptive_barrier = false;       ///< NlpRunOptions::adaptive_barrier for every run
   bool unpivoted_kkt_factorization = false;  ///< NlpRunOptions::unpivoted_kkt_factorization for every run
+  bool accept_unpivoted_stall = false;       ///< NlpRunOptions::accept_unpivoted_stall for every run
   /// The warm start is believed to be within a small fraction of the optimum with the right active set: the
   /// solver may start as from there (NlpRunOptions::near_optimal_start), and NlpSolver::automatic may take SLSQP.
   bool near_optimal_start = false;

@@ -201,6 +201,9 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     parts.cold_variables = nlp->cold_start();
     // Measured on the bundled sets: the same durations as with MUMPS to 1e-9 relative (docs/performance.md).
     parts.unpivoted_kkt_factorization = true;
+    // An unpivoted run that stalls within ten times the tolerance is its answer, without MUMPS' rerun
+    // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
+    parts.accept_unpivoted_stall = true;
     parts.checked_solution = [&problem, &layout, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
       // The solver's durations and extra knots, re-solved exactly through the waypoints.
       const Eigen::MatrixXd extra_positions = formulation.extra_knot_positions(x);

@@ -58,6 +58,11 @@ struct NlpRunOptions {
   /// differs from MUMPS', so a non-convex NLP may follow another path to another local optimum: set only where
   /// measured to give the same answers (docs/performance.md, "SuiteSparse for Ipopt's KKT systems").
   bool unpivoted_kkt_factorization = false;
+  /// With unpivoted_kkt_factorization: a SuiteSparse run that stalls within ten times Ipopt's tolerance (overall
+  /// error, complementarity <= 1e-9, constraint violation <= 1e-10, for 3 iterations in a row) counts as converged
+  /// and MUMPS does not run again. Such a stall is the unpivoted factor's lost last digits (a wrong inertia, so
+  /// Ipopt regularizes, docs/performance.md); set only where measured to give the same answers to 1e-9.
+  bool accept_unpivoted_stall = false;
 };
 
 /// What one solver run returned.

@@ -185,6 +185,14 @@ void set_fixed_options(Ipopt::OptionsList& list) {
 // forward-backward plan, 1,000-waypoint walk 21 -> 14 iterations against mu_init 1e-6).
 constexpr double kNearOptimalMuInit = 1e-11;
 
+// NlpRunOptions::accept_unpivoted_stall: ten times tol and constr_viol_tol (set_fixed_options), for this many
+// iterations in a row. On the 100-waypoint walk without jerk the unpivoted run's overall error stays at 7.3e-10
+// from its 17th iteration on (Ipopt's Hessian regularization of about 1e-5 times the step), which took 29
+// iterations and a MUMPS rerun of 21 before; the accepted stall's duration is 4.5e-11 longer than MUMPS' answer.
+constexpr double kStallTolerance = 1e-9;
+constexpr double kStallConstraintViolation = 1e-10;
+constexpr int kStallIterations = 3;
+
 // The linear solvers for Ipopt's KKT systems, in the order they are tried.
 enum class KktSolver { suitesparse_ldl, mumps };
 
@@ -192,6 +200,12 @@ enum class KktSolver { suitesparse_ldl, mumps };
 // does not need another value), so that a reused application carries nothing over from the previous run.
 void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, KktSolver kkt_solver) {
   list.SetStringValue("linear_solver", kkt_solver == KktSolver::suitesparse_ldl ? "ma27" : "mumps");
+  // NlpRunOptions::accept_unpivoted_stall: Ipopt's "acceptable" level ten times its tolerance (else its defaults).
+  const bool near_tolerance = options.accept_unpivoted_stall && kkt_solver == KktSolver::suitesparse_ldl;
+  list.SetNumericValue("acceptable_tol", near_tolerance ? kStallTolerance : 1e-6);
+  list.SetIntegerValue("acceptable_iter", near_tolerance ? kStallIterations : 15);
+  list.SetNumericValue("acceptable_compl_inf_tol", near_tolerance ? kStallTolerance : 1e-2);
+  list.SetNumericValue("acceptable_constr_viol_tol", near_tolerance ? kStallConstraintViolation : 1e-2);
   list.SetIntegerValue("max_iter", std::max(0, options.max_iterations));
   list.SetNumericValue("max_cpu_time", std::max(1e-3, options.max_solve_time));
   // Measured on the bundled problems: the monotone barrier update needs fewer iterations from a warm start,
@@ -279,8 +293,11 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
     return run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
   const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
   const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl);
-  // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above.
-  if ((first.converged && first.status == solver_return_name(Ipopt::SUCCESS)) || Clock::now() >= deadline)
+  // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above,
+  // kept only with accept_unpivoted_stall (whose acceptable level is then within ten times the tolerance).
+  const bool stalled_near_tolerance = options.accept_unpivoted_stall && first.status == solver_return_name(Ipopt::STOP_AT_ACCEPTABLE_POINT);
+  if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
+      Clock::now() >= deadline)
     return first;
   NlpRun retry = run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
   retry.iterations += first.iterations;
