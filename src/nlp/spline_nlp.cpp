@@ -12,6 +12,8 @@ namespace toptraj {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// [scaled speed] the bound of an inner knot's speed where the pieces' rows imply the limit (variable_bounds()).
+constexpr double kImpliedSpeedBound = 2.0;
 
 double power_of(double value, int power) { return power == 0 ? 1.0 : (power == 1 ? value : value * value); }
 
@@ -171,8 +173,16 @@ void SplineNlp::variable_bounds(std::span<double> lower, std::span<double> upper
   const int last = layout_.knot_count() - 1;
   for (int j = 0; j < problem_.joint_count(); ++j) {
     for (int k = 0; k <= last; ++k) {
-      lower[velocity_index(j, k)] = -bound;
-      upper[velocity_index(j, k)] = bound;
+      // An inner knot between two conservative pieces has its speed bounded by their rows already: x_(k-1) times
+      // the upper row of piece k and x_k times the lower row of piece k-1 sum to (x_(k-1) + x_k) |v^_k| <= (...) u.
+      // A bound at the limit would be a third active constraint on (v^_k, a^_k) where the peak speed sits at
+      // the knot (a rank-deficient active Jacobian); a loose one keeps the KKT diagonal nonzero (no zero to
+      // delay in the unpivoted factorization) and is never active.
+      const bool implied = k > 0 && k < last && !exact_pieces_[static_cast<std::size_t>(j * layout_.piece_count() + k - 1)] &&
+                           !exact_pieces_[static_cast<std::size_t>(j * layout_.piece_count() + k)];
+      const double knot_speed_bound = implied ? kImpliedSpeedBound : bound;
+      lower[velocity_index(j, k)] = -knot_speed_bound;
+      upper[velocity_index(j, k)] = knot_speed_bound;
       lower[acceleration_index(j, k)] = -bound;
       upper[acceleration_index(j, k)] = bound;
     }
