@@ -3,13 +3,19 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "../bench/arm_walk.hpp"
 #include "laws/knot_spline.hpp"
+#include "nlp/ipopt/ipopt_backend.hpp"
 #include "nlp/spline_nlp.hpp"
 #include "nlp_test_support.hpp"
 #include "test_support.hpp"
@@ -135,6 +141,46 @@ TEST(SplineNlp, AKnotSplinesVariablesMeetTheEqualities) {
   EXPECT_NEAR(nlp.objective(x) * nlp.time_unit(), 9.0, kExact);
   const std::vector<double> durations = nlp.durations(x);
   for (std::size_t i = 0; i < durations.size(); ++i) EXPECT_NEAR(durations[i], spline->durations[i], kExact);
+}
+
+// The extra knots' positions are no variables of the NLP: they are summed from the waypoint before them along the
+// pieces (one position row per segment). On layouts with one and with several extra knots in a row, with free and
+// with zero end accelerations, the sums are the spline's positions.
+TEST(SplineNlp, ExtraKnotPositionsAreSummedFromTheWaypointBefore) {
+  std::mt19937_64 rng(96);
+  std::uniform_real_distribution<double> seconds(0.2, 2.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    testing::RandomProblemOptions options;
+    options.max_waypoints = 5;
+    options.max_joints = 3;
+    options.boundary_velocity_share = 0.5;
+    options.jerk_share = 0.5;
+    const Problem problem = testing::random_problem(rng, options);
+    const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
+    std::vector<double> durations;
+    for (int i = 0; i < layout.piece_count(); ++i) durations.push_back(seconds(rng));
+    const std::optional<KnotSpline> spline = detail::solve_knot_spline(
+        problem, layout, durations,
+        problem.limits.has_jerk() ? KnotSplineEnds::zero_acceleration : KnotSplineEnds::free_acceleration);
+    ASSERT_TRUE(spline);
+    const SplineNlp nlp(problem, layout, 0.8, 1e-3);
+    const Eigen::MatrixXd positions = nlp.extra_knot_positions(nlp.variables_from_spline(*spline));
+    const double scale = 1.0 + problem.waypoints.cwiseAbs().maxCoeff();
+    int extra_knots = 0;
+    for (int k = 0; k < layout.knot_count(); ++k) {
+      if (layout.is_waypoint(k)) continue;
+      ++extra_knots;
+      for (int j = 0; j < problem.joint_count(); ++j)
+        EXPECT_NEAR(positions(j, k), spline->positions(j, k), 1e-12 * scale) << "trial " << trial << ", joint " << j << ", knot " << k;
+    }
+    EXPECT_GE(extra_knots, 2);
+    // One position and one velocity row per joint and segment or piece: nothing left over for the extra knots.
+    std::vector<double> lower(nlp.constraint_count()), upper(nlp.constraint_count());
+    nlp.constraint_bounds(lower, upper);
+    int equalities = 0;
+    for (int r = 0; r < nlp.constraint_count(); ++r) equalities += lower[r] == upper[r];
+    EXPECT_EQ(equalities, problem.joint_count() * (problem.segment_count() + layout.piece_count())) << "trial " << trial;
+  }
 }
 
 // Whether the spline's variables are within every bound and inequality row of `nlp`.
@@ -305,6 +351,54 @@ TEST(SplineOpt, EveryBundledProblem) {
     }
   }
   EXPECT_GE(jerk_limited, 10);
+}
+
+// Ipopt with MUMPS alone (no unpivoted factorization), recording how the runs it forwards end.
+class MumpsOnlyBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions mumps = options;
+    mumps.unpivoted_kkt_factorization = false;
+    return detail::ipopt_backend().solve(nlp, start, mumps);
+  }
+};
+
+// The default adapter, recording the statuses of its runs.
+class RecordingBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRun run = detail::ipopt_backend().solve(nlp, start, options);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    statuses_.push_back(run.status);
+    return run;
+  }
+  std::vector<std::string> statuses() const { return statuses_; }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::vector<std::string> statuses_;
+};
+
+// NlpRunOptions::accept_unpivoted_stall: the 100-waypoint walk without jerk stalls just above Ipopt's tolerance with
+// the unpivoted factorization (docs/spline-opt.md); the stall is accepted without MUMPS' rerun, and the answer is
+// MUMPS' own to 1e-9 relative.
+TEST(SplineOpt, AcceptedUnpivotedStallsGiveMumpsAnswers) {
+  const Problem problem = bench::arm_walk(100);
+  const RecordingBackend recording;
+  SolveOptions options;
+  options.nlp_backend = &recording;
+  const SolveResult accepted = solve(problem, "spline-opt", options);
+  ASSERT_EQ(accepted.termination, Termination::success) << accepted.status;
+  const MumpsOnlyBackend mumps_only;
+  options.nlp_backend = &mumps_only;
+  const SolveResult mumps = solve(problem, "spline-opt", options);
+  ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
+  EXPECT_NEAR(accepted.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+  const std::vector<std::string> statuses = recording.statuses();
+  EXPECT_NE(std::find(statuses.begin(), statuses.end(), "Solved_To_Acceptable_Level"), statuses.end())
+      << "no run stalled: the test no longer exercises an accepted stall";
 }
 
 TEST(SplineOpt, NloptAgreesAndColdStartsAreReported) {
