@@ -12,8 +12,6 @@ namespace toptraj {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// [scaled speed] the bound of an inner knot's speed where the pieces' rows imply the limit (variable_bounds()).
-constexpr double kImpliedSpeedBound = 2.0;
 
 double power_of(double value, int power) { return power == 0 ? 1.0 : (power == 1 ? value : value * value); }
 
@@ -173,16 +171,8 @@ void SplineNlp::variable_bounds(std::span<double> lower, std::span<double> upper
   const int last = layout_.knot_count() - 1;
   for (int j = 0; j < problem_.joint_count(); ++j) {
     for (int k = 0; k <= last; ++k) {
-      // An inner knot between two conservative pieces has its speed bounded by their rows already: piece k's first
-      // row, |v^_k + r a^_k x_k / 4| <= u, times x_(k-1) plus piece k-1's last, |v^_k - r a^_k x_(k-1) / 4| <= u,
-      // times x_k gives |v^_k| <= u. A bound at the limit would be a third active constraint on (v^_k, a^_k) where
-      // the peak speed sits at the knot (a rank-deficient active Jacobian); a loose one is never active and keeps
-      // the KKT matrix's diagonal nonzero (none for the unpivoted factorization to delay).
-      const bool implied = k > 0 && k < last && !exact_pieces_[static_cast<std::size_t>(j * layout_.piece_count() + k - 1)] &&
-                           !exact_pieces_[static_cast<std::size_t>(j * layout_.piece_count() + k)];
-      const double knot_speed_bound = implied ? kImpliedSpeedBound : bound;
-      lower[velocity_index(j, k)] = -knot_speed_bound;
-      upper[velocity_index(j, k)] = knot_speed_bound;
+      lower[velocity_index(j, k)] = -bound;
+      upper[velocity_index(j, k)] = bound;
       lower[acceleration_index(j, k)] = -bound;
       upper[acceleration_index(j, k)] = bound;
     }

@@ -22,8 +22,7 @@
 //   peak speed, conservative: |v^_i + r a^_i x_i / 4|, |v^_i + r (3 a^_i + a^_(i+1)) x_i / 8|,
 //              |v^_(i+1) - r a^_(i+1) x_i / 4| <= u (the control points after one subdivision; no w)
 //   jerk       -x_i <= (A_j / (J_j T)) (a^_(i+1) - a^_i) <= x_i        (only with a jerk limit)
-// Bounds: |a^| <= u at every knot (u = 1 - kLimitMargin), |v^| <= u at every knot next to an exact piece (at an
-// inner knot between conservative pieces their rows imply it, and the bound is 2, never active), boundary velocities fixed, end
+// Bounds: |v^| <= u and |a^| <= u at every knot (u = 1 - kLimitMargin), boundary velocities fixed, end
 // accelerations fixed at 0 with a jerk limit, x_i >= a small minimum.
 
 #include <span>
