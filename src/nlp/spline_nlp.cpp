@@ -47,7 +47,10 @@ SplineNlp::SplineNlp(const Problem& problem, detail::KnotLayout layout, double t
                                 " waypoints, the problem " + std::to_string(problem_.waypoint_count()));
   if (!(time_unit_ > 0.0) || !(minimum_piece_duration_ > 0.0))
     throw std::invalid_argument("SplineNlp: time unit and minimum piece duration must be > 0");
-  per_joint_ = 2 * layout_.knot_count();
+  extra_slot_.assign(static_cast<std::size_t>(layout_.knot_count()), -1);
+  for (int k = 0; k < layout_.knot_count(); ++k)
+    if (!layout_.is_waypoint(k)) extra_slot_[k] = extra_count_++;
+  per_joint_ = 2 * layout_.knot_count() + extra_count_;
   variable_count_ = layout_.piece_count() + problem_.joint_count() * per_joint_ + 2 * exact_count_;
   add_rows();
   index_derivatives();
@@ -56,6 +59,10 @@ SplineNlp::SplineNlp(const Problem& problem, detail::KnotLayout layout, double t
 int SplineNlp::velocity_index(int joint, int knot) const { return layout_.piece_count() + joint * per_joint_ + knot; }
 int SplineNlp::acceleration_index(int joint, int knot) const {
   return layout_.piece_count() + joint * per_joint_ + layout_.knot_count() + knot;
+}
+int SplineNlp::position_index(int joint, int knot) const {
+  const int slot = extra_slot_[knot];
+  return slot < 0 ? -1 : layout_.piece_count() + joint * per_joint_ + 2 * layout_.knot_count() + slot;
 }
 int SplineNlp::margin_index(int joint, int piece, int side) const {
   const int slot = margin_slot_[static_cast<std::size_t>(joint * layout_.piece_count() + piece)];
@@ -69,8 +76,6 @@ void SplineNlp::add_rows() {
     const double velocity_limit = problem_.limits.velocity(j);
     const double ratio = problem_.limits.acceleration(j) * time_unit_ / velocity_limit;  // r_j
     const double position_unit = velocity_limit * time_unit_;
-    Row segment_position_row;
-    std::vector<Monomial> segment_position_terms;
     for (int i = 0; i < layout_.piece_count(); ++i) {
       const int x = duration_index(i);
       const int v0 = velocity_index(j, i), v1 = velocity_index(j, i + 1);
@@ -85,22 +90,24 @@ void SplineNlp::add_rows() {
         r.end = static_cast<int>(monomials_.size());
         rows_.push_back(r);
       };
-      // Position, one row per segment: the pieces' position changes sum to the waypoints' (an extra knot's
-      // position is the sum up to it, so it is no variable: extra_knot_positions()).
-      if (layout_.is_waypoint(i)) {
-        segment_position_row.constant = -problem_.waypoints(j, waypoint_of(layout_, i)) / position_unit;
-        segment_position_terms.clear();
+      // Position: the waypoint knots' scaled positions are constants, the extra knots' are variables.
+      double constant = 0.0;
+      std::vector<Monomial> position_terms;
+      for (const auto& [knot, sign] : {std::pair{i + 1, 1.0}, std::pair{i, -1.0}}) {
+        if (const int p = position_index(j, knot); p >= 0)
+          position_terms.push_back({sign, p, -1, 0});
+        else
+          constant += sign * problem_.waypoints(j, waypoint_of(layout_, knot)) / position_unit;
       }
-      segment_position_terms.push_back({-1.0, v0, x, 1});
-      segment_position_terms.push_back({-ratio / 3.0, a0, x, 2});
-      segment_position_terms.push_back({-ratio / 6.0, a1, x, 2});
-      if (layout_.is_waypoint(i + 1)) {
-        segment_position_row.constant += problem_.waypoints(j, waypoint_of(layout_, i + 1)) / position_unit;
-        segment_position_row.first = static_cast<int>(monomials_.size());
-        monomials_.insert(monomials_.end(), segment_position_terms.begin(), segment_position_terms.end());
-        segment_position_row.end = static_cast<int>(monomials_.size());
-        rows_.push_back(segment_position_row);
-      }
+      position_terms.push_back({-1.0, v0, x, 1});
+      position_terms.push_back({-ratio / 3.0, a0, x, 2});
+      position_terms.push_back({-ratio / 6.0, a1, x, 2});
+      Row position_row;
+      position_row.constant = constant;
+      position_row.first = static_cast<int>(monomials_.size());
+      monomials_.insert(monomials_.end(), position_terms.begin(), position_terms.end());
+      position_row.end = static_cast<int>(monomials_.size());
+      rows_.push_back(position_row);
       row(0.0, 0.0, {{1.0, v1, -1, 0}, {-1.0, v0, -1, 0}, {-ratio / 2.0, a0, x, 1}, {-ratio / 2.0, a1, x, 1}});
       if (margin_index(j, i, 0) < 0) {  // conservative: the control points after one subdivision
         row(-bound, bound, {{1.0, v0, -1, 0}, {ratio / 4.0, a0, x, 1}});
@@ -175,6 +182,10 @@ void SplineNlp::variable_bounds(std::span<double> lower, std::span<double> upper
       upper[velocity_index(j, k)] = bound;
       lower[acceleration_index(j, k)] = -bound;
       upper[acceleration_index(j, k)] = bound;
+      if (const int p = position_index(j, k); p >= 0) {
+        lower[p] = -kInfinity;
+        upper[p] = kInfinity;
+      }
     }
     for (int i = 0; i < layout_.piece_count(); ++i)
       for (const int side : {0, 1}) {
@@ -269,6 +280,7 @@ std::vector<double> SplineNlp::variables_from_spline(const detail::KnotSpline& s
     for (int k = 0; k < layout_.knot_count(); ++k) {
       x[velocity_index(j, k)] = spline.velocities(j, k) / velocity_limit;
       x[acceleration_index(j, k)] = spline.accelerations(j, k) / problem_.limits.acceleration(j);
+      if (const int p = position_index(j, k); p >= 0) x[p] = spline.positions(j, k) / (velocity_limit * time_unit_);
     }
   }
   set_margins(x);
@@ -325,21 +337,10 @@ std::vector<double> SplineNlp::durations(std::span<const double> x) const {
 
 Eigen::MatrixXd SplineNlp::extra_knot_positions(std::span<const double> x) const {
   Eigen::MatrixXd positions = Eigen::MatrixXd::Zero(problem_.joint_count(), layout_.knot_count());
-  for (int j = 0; j < problem_.joint_count(); ++j) {
-    const double velocity_limit = problem_.limits.velocity(j), acceleration_limit = problem_.limits.acceleration(j);
-    double position = 0.0;
-    for (int k = 0; k < layout_.knot_count(); ++k) {
-      if (layout_.is_waypoint(k)) {
-        position = problem_.waypoints(j, waypoint_of(layout_, k));
-        continue;
-      }
-      // The previous piece's position change (the position equation at the top of the header).
-      const double h = x[duration_index(k - 1)] * time_unit_;
-      position += x[velocity_index(j, k - 1)] * velocity_limit * h +
-                  (x[acceleration_index(j, k - 1)] / 3.0 + x[acceleration_index(j, k)] / 6.0) * acceleration_limit * h * h;
-      positions(j, k) = position;
-    }
-  }
+  for (int j = 0; j < problem_.joint_count(); ++j)
+    for (int k = 0; k < layout_.knot_count(); ++k)
+      if (const int p = position_index(j, k); p >= 0)
+        positions(j, k) = x[p] * problem_.limits.velocity(j) * time_unit_;
   return positions;
 }
 

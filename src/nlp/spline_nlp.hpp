@@ -4,14 +4,10 @@
 //
 // Variables, scaled (T = time_unit(), per joint j: V_j, A_j its limits):
 //   x_i = h_i / T                   piece durations, i = 0..K-1 (K pieces, K+1 knots)
-//   per joint j, knots k = 0..K:    v_jk / V_j, a_jk / A_j
+//   per joint j, knots k = 0..K:    v_jk / V_j, a_jk / A_j, and for extra knots p_jk / (V_j T)
 //   then per exact (joint, piece):  w+_ji, w-_ji, the velocity margins' auxiliaries (below)
-// Constraints per joint and segment s (waypoint q_s to q_(s+1), pieces i in s), with r_j = A_j T / V_j:
-//   position   (q_(s+1) - q_s) / (V_j T) - sum over i in s of (v^_i x_i + r (a^_i / 3 + a^_(i+1) / 6) x_i^2) = 0
-//              An extra knot's position is the sum up to it (extra_knot_positions()), not a variable: as one
-//              it entered only linearly and without bounds, a zero on the KKT matrix's diagonal, which made the
-//              unpivoted factorization redo its analysis whenever Ipopt's regularization filled it (docs/spline-opt.md).
-// and per joint and piece i (hats are the scaled values):
+// Constraints per joint and piece i, with r_j = A_j T / V_j (hats are the scaled values):
+//   position   p^_(i+1) - p^_i - v^_i x_i - r (a^_i / 3 + a^_(i+1) / 6) x_i^2 = 0
 //   velocity   v^_(i+1) - v^_i - r (a^_i + a^_(i+1)) x_i / 2 = 0
 //   peak speed, exact (per joint and piece, or SpeedBound::exact for all; the others conservative, below): the velocity on a piece is a quadratic with Bernstein coefficients b0 = v^_i,
 //              b1 = v^_i + r a^_i x_i / 2, b2 = v^_(i+1); with the margins c_k = u - b_k (upper side) and
@@ -86,8 +82,7 @@ class SplineNlp final : public SparseNlp {
   /// A generic start: each segment's pieces as long as a rest-to-rest cubic of the segment needs, knots at rest
   /// on the straight line between the waypoints.
   std::vector<double> cold_start() const;
-  /// The piece durations [s] and the extra knots' positions (one row per joint, one column per knot, zero at the
-  /// waypoint knots; summed from the waypoint before) of x.
+  /// The piece durations [s] and the extra knots' positions (one row per joint, one column per knot) of x.
   std::vector<double> durations(std::span<const double> x) const;
   Eigen::MatrixXd extra_knot_positions(std::span<const double> x) const;
 
@@ -108,6 +103,7 @@ class SplineNlp final : public SparseNlp {
   int duration_index(int piece) const { return piece; }
   int velocity_index(int joint, int knot) const;
   int acceleration_index(int joint, int knot) const;
+  int position_index(int joint, int knot) const;  // -1 for a waypoint knot
   int margin_index(int joint, int piece, int side) const;  // side 0: upper (V - v), 1: lower (V + v)
   void add_rows();
   // Sets the velocity margins' auxiliaries of x from its other variables.
@@ -121,6 +117,8 @@ class SplineNlp final : public SparseNlp {
   std::vector<char> exact_pieces_;  // per joint and piece: the exact speed rows (else the conservative ones)
   std::vector<int> margin_slot_;    // per joint and piece: its index among the exact ones, -1 if conservative
   int exact_count_ = 0;
+  std::vector<int> extra_slot_;  // per knot: its index among the extra knots, -1 for a waypoint
+  int extra_count_ = 0;
   int per_joint_ = 0;
   int variable_count_ = 0;
   std::vector<Row> rows_;
