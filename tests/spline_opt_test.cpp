@@ -143,10 +143,9 @@ TEST(SplineNlp, AKnotSplinesVariablesMeetTheEqualities) {
   for (std::size_t i = 0; i < durations.size(); ++i) EXPECT_NEAR(durations[i], spline->durations[i], kExact);
 }
 
-// The extra knots' positions are no variables of the NLP: they are summed from the waypoint before them along the
-// pieces (one position row per segment). On layouts with one and with several extra knots in a row, with free and
-// with zero end accelerations, the sums are the spline's positions.
-TEST(SplineNlp, ExtraKnotPositionsAreSummedFromTheWaypointBefore) {
+// The extra knots' positions of a spline's variables are the spline's, on layouts with one and with several extra
+// knots in a row, with free and with zero end accelerations.
+TEST(SplineNlp, ExtraKnotPositionsAreTheSplines) {
   std::mt19937_64 rng(96);
   std::uniform_real_distribution<double> seconds(0.2, 2.0);
   for (int trial = 0; trial < 12; ++trial) {
@@ -174,12 +173,12 @@ TEST(SplineNlp, ExtraKnotPositionsAreSummedFromTheWaypointBefore) {
         EXPECT_NEAR(positions(j, k), spline->positions(j, k), 1e-12 * scale) << "trial " << trial << ", joint " << j << ", knot " << k;
     }
     EXPECT_GE(extra_knots, 2);
-    // One position and one velocity row per joint and segment or piece: nothing left over for the extra knots.
+    // One position and one velocity row per joint and piece.
     std::vector<double> lower(nlp.constraint_count()), upper(nlp.constraint_count());
     nlp.constraint_bounds(lower, upper);
     int equalities = 0;
     for (int r = 0; r < nlp.constraint_count(); ++r) equalities += lower[r] == upper[r];
-    EXPECT_EQ(equalities, problem.joint_count() * (problem.segment_count() + layout.piece_count())) << "trial " << trial;
+    EXPECT_EQ(equalities, problem.joint_count() * 2 * layout.piece_count()) << "trial " << trial;
   }
 }
 
@@ -397,7 +396,7 @@ TEST(SplineOpt, AcceptedUnpivotedStallsGiveMumpsAnswers) {
   ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
   EXPECT_NEAR(accepted.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
   const std::vector<std::string> statuses = recording.statuses();
-  EXPECT_NE(std::find(statuses.begin(), statuses.end(), "Solved_To_Acceptable_Level"), statuses.end())
+  EXPECT_NE(std::find(statuses.begin(), statuses.end(), "Stopped_Near_Tolerance"), statuses.end())
       << "no run stalled: the test no longer exercises an accepted stall";
 }
 

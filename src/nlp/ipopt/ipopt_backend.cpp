@@ -5,6 +5,7 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpTNLP.hpp>
 
 #include <algorithm>
@@ -73,11 +74,24 @@ class StringJournal : public Ipopt::Journal {
   std::string& sink_;
 };
 
+// NlpRunOptions::accept_unpivoted_stall: a run stops once Ipopt's overall error and complementarity are within ten
+// times tol and its constraint violation within ten times constr_viol_tol (set_fixed_options) for this many
+// iterations in a row. On the 100-waypoint walk without jerk the unpivoted run's overall error stays at 7.3e-10
+// from its 17th iteration on (Ipopt's Hessian regularization of about 1e-5 times the step), which took 29
+// iterations (Ipopt's acceptable level, 1e-6 for 15 iterations) and a MUMPS rerun of 21 before; the stopped
+// run's duration is 4.5e-11 longer than MUMPS' answer. (Ipopt's acceptable level itself set to these values
+// would lose its use: a run stalled between 1e-9 and 1e-6 would then go on to max_iter.)
+constexpr double kStallTolerance = 1e-9;
+constexpr double kStallConstraintViolation = 1e-10;
+constexpr int kStallIterations = 3;
+constexpr const char* kStoppedNearTolerance = "Stopped_Near_Tolerance";
+
 // Forwards every call to the formulation.
 class ForwardingTnlp : public Ipopt::TNLP {
  public:
-  ForwardingTnlp(const SparseNlp& nlp, std::span<const double> start, Clock::time_point deadline)
-      : nlp_(nlp), start_(start.begin(), start.end()), deadline_(deadline) {}
+  ForwardingTnlp(const SparseNlp& nlp, std::span<const double> start, Clock::time_point deadline,
+                 bool stop_near_tolerance)
+      : nlp_(nlp), start_(start.begin(), start.end()), deadline_(deadline), stop_near_tolerance_(stop_near_tolerance) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& jacobian_nonzeros, Ipopt::Index& hessian_nonzeros,
                     IndexStyleEnum& index_style) override {
@@ -128,9 +142,20 @@ class ForwardingTnlp : public Ipopt::TNLP {
                           {values, count});
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* quantities) override {
+    if (stop_near_tolerance_ && mode == Ipopt::RegularMode && quantities != nullptr) {
+      // Ipopt's own measures, as its acceptable-level test takes them.
+      const bool near = quantities->curr_nlp_error() <= kStallTolerance &&
+                        quantities->unscaled_curr_complementarity(0.0, Ipopt::NORM_MAX) <= kStallTolerance &&
+                        quantities->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX) <= kStallConstraintViolation;
+      near_tolerance_iterations_ = near ? near_tolerance_iterations_ + 1 : 0;
+      if (near_tolerance_iterations_ >= kStallIterations) {
+        stopped_near_tolerance_ = true;
+        return false;
+      }
+    }
     if (Clock::now() < deadline_) return true;
     timed_out_ = true;
     return false;
@@ -144,6 +169,7 @@ class ForwardingTnlp : public Ipopt::TNLP {
 
   Ipopt::SolverReturn status() const { return status_; }
   bool timed_out() const { return timed_out_; }
+  bool stopped_near_tolerance() const { return stopped_near_tolerance_; }
   const std::vector<double>& solution() const { return solution_; }
 
  private:
@@ -152,6 +178,9 @@ class ForwardingTnlp : public Ipopt::TNLP {
   Clock::time_point deadline_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   bool timed_out_ = false;
+  bool stop_near_tolerance_ = false;
+  int near_tolerance_iterations_ = 0;
+  bool stopped_near_tolerance_ = false;
   std::vector<double> solution_;
 };
 
@@ -185,13 +214,6 @@ void set_fixed_options(Ipopt::OptionsList& list) {
 // forward-backward plan, 1,000-waypoint walk 21 -> 14 iterations against mu_init 1e-6).
 constexpr double kNearOptimalMuInit = 1e-11;
 
-// NlpRunOptions::accept_unpivoted_stall: ten times tol and constr_viol_tol (set_fixed_options), for this many
-// iterations in a row. On the 100-waypoint walk without jerk the unpivoted run's overall error stays at 7.3e-10
-// from its 17th iteration on (Ipopt's Hessian regularization of about 1e-5 times the step), which took 29
-// iterations and a MUMPS rerun of 21 before; the accepted stall's duration is 4.5e-11 longer than MUMPS' answer.
-constexpr double kStallTolerance = 1e-9;
-constexpr double kStallConstraintViolation = 1e-10;
-constexpr int kStallIterations = 3;
 
 // The linear solvers for Ipopt's KKT systems, in the order they are tried.
 enum class KktSolver { suitesparse_ldl, mumps };
@@ -200,12 +222,6 @@ enum class KktSolver { suitesparse_ldl, mumps };
 // does not need another value), so that a reused application carries nothing over from the previous run.
 void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, KktSolver kkt_solver) {
   list.SetStringValue("linear_solver", kkt_solver == KktSolver::suitesparse_ldl ? "ma27" : "mumps");
-  // NlpRunOptions::accept_unpivoted_stall: Ipopt's "acceptable" level ten times its tolerance (else its defaults).
-  const bool near_tolerance = options.accept_unpivoted_stall && kkt_solver == KktSolver::suitesparse_ldl;
-  list.SetNumericValue("acceptable_tol", near_tolerance ? kStallTolerance : 1e-6);
-  list.SetIntegerValue("acceptable_iter", near_tolerance ? kStallIterations : 15);
-  list.SetNumericValue("acceptable_compl_inf_tol", near_tolerance ? kStallTolerance : 1e-2);
-  list.SetNumericValue("acceptable_constr_viol_tol", near_tolerance ? kStallConstraintViolation : 1e-2);
   list.SetIntegerValue("max_iter", std::max(0, options.max_iterations));
   list.SetNumericValue("max_cpu_time", std::max(1e-3, options.max_solve_time));
   // Measured on the bundled problems: the monotone barrier update needs fewer iterations from a warm start,
@@ -247,7 +263,7 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
                  Clock::time_point deadline, KktSolver kkt_solver) {
   NlpRun run;
   const auto started = Clock::now();
-  Ipopt::SmartPtr<ForwardingTnlp> tnlp = new ForwardingTnlp(nlp, start, deadline);
+  Ipopt::SmartPtr<ForwardingTnlp> tnlp = new ForwardingTnlp(nlp, start, deadline, options.accept_unpivoted_stall && kkt_solver == KktSolver::suitesparse_ldl);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = options.derivative_test ? new_application(options) : shared_application();
   if (Ipopt::IsNull(app)) {
     run.status = "Invalid_Option";
@@ -267,6 +283,8 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
   run.solution = tnlp->solution();
   if (tnlp->timed_out()) {
     run.status = "Maximum_WallTime_Exceeded";
+  } else if (tnlp->stopped_near_tolerance() && !run.solution.empty()) {
+    run.status = kStoppedNearTolerance;
   } else if (run.solution.empty()) {
     run.status = "Ipopt_Error_" + std::to_string(static_cast<int>(returned));
   } else {
@@ -274,8 +292,10 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
   }
   // An acceptable point (Ipopt's acceptable_tol, 1e-6, met for 15 iterations in a row, but not tol) counts as
   // converged: the driver checks its feasibility and the exact check its trajectory (methods/nlp_method.hpp).
+  // A run stopped near the tolerance (NlpRunOptions::accept_unpivoted_stall) counts as converged as well.
   run.converged = !tnlp->timed_out() && !run.solution.empty() &&
-                  (tnlp->status() == Ipopt::SUCCESS || tnlp->status() == Ipopt::STOP_AT_ACCEPTABLE_POINT);
+                  (tnlp->status() == Ipopt::SUCCESS || tnlp->status() == Ipopt::STOP_AT_ACCEPTABLE_POINT ||
+                   (tnlp->stopped_near_tolerance() && tnlp->status() == Ipopt::USER_REQUESTED_STOP));
   return run;
 }
 
@@ -294,8 +314,8 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
   const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl);
   // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above,
-  // kept only with accept_unpivoted_stall (whose acceptable level is then within ten times the tolerance).
-  const bool stalled_near_tolerance = options.accept_unpivoted_stall && first.status == solver_return_name(Ipopt::STOP_AT_ACCEPTABLE_POINT);
+  // not kept; a run stopped near the tolerance (accept_unpivoted_stall) is.
+  const bool stalled_near_tolerance = first.status == kStoppedNearTolerance;
   if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
       Clock::now() >= deadline)
     return first;
