@@ -105,7 +105,7 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
       parts.warm_variables = nlp->variables_from_timing(start.velocities, start.timing);
       parts.cold_variables = nlp->cold_start();
       parts.adaptive_barrier = adaptive_barrier;
-      // SuiteSparse's factorization: 4x (10 waypoints) to 2.5x (1,000) faster than MUMPS here. Its rounding led the
+      // SuiteSparse's factorization: 3.6x to 5.7x faster than MUMPS on the benchmark walks. Its rounding led the
       // monotone run on both short-next-to-long problems to another optimum, 2.5 % longer, after 133 iterations;
       // the retry of a run that wandered (kWanderingIterations) finds MUMPS' one (docs/trapezoid-opt.md).
       parts.unpivoted_kkt_factorization = true;
