@@ -101,15 +101,20 @@ TEST(KnotSpline, ZeroEndAccelerationsAndExactPassage) {
   }
 }
 
+// A random problem of up to 3 joints and 5 waypoints, half of them with boundary velocities or jerk limits.
+Problem small_random_problem(std::mt19937_64& rng) {
+  testing::RandomProblemOptions options;
+  options.max_waypoints = 5;
+  options.max_joints = 3;
+  options.boundary_velocity_share = 0.5;
+  options.jerk_share = 0.5;
+  return testing::random_problem(rng, options);
+}
+
 TEST(SplineNlp, DerivativesMatchFiniteDifferencesAndIpoptsChecker) {
   std::mt19937_64 rng(92);
   for (int trial = 0; trial < 12; ++trial) {
-    testing::RandomProblemOptions options;
-    options.max_waypoints = 5;
-    options.max_joints = 3;
-    options.boundary_velocity_share = 0.5;
-    options.jerk_share = 0.5;
-    const Problem problem = testing::random_problem(rng, options);
+    const Problem problem = small_random_problem(rng);
     // Exact speed rows on every piece, on none, or on a random half of the (joint, piece) pairs.
     const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 2);
     std::vector<char> exact(static_cast<std::size_t>(problem.joint_count() * layout.piece_count()), trial % 3 == 0 ? 1 : 0);
@@ -149,12 +154,7 @@ TEST(SplineNlp, ExtraKnotPositionsAreTheSplines) {
   std::mt19937_64 rng(96);
   std::uniform_real_distribution<double> seconds(0.2, 2.0);
   for (int trial = 0; trial < 12; ++trial) {
-    testing::RandomProblemOptions options;
-    options.max_waypoints = 5;
-    options.max_joints = 3;
-    options.boundary_velocity_share = 0.5;
-    options.jerk_share = 0.5;
-    const Problem problem = testing::random_problem(rng, options);
+    const Problem problem = small_random_problem(rng);
     const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
     std::vector<double> durations;
     for (int i = 0; i < layout.piece_count(); ++i) durations.push_back(seconds(rng));
