@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -273,6 +274,57 @@ TEST(KktLdlSolver, RefactorizingNewValuesOfTheSameStructureStaysExact) {
     ++compared;
   }
   EXPECT_EQ(compared, 5);  // every round's matrix is nonsingular for this seed
+}
+
+// The same system (same entries) with every variable's diagonal raised by `delta` (Ipopt's Hessian
+// regularization), which fills the zero diagonals: the delayed rows change.
+Triplets regularized(Triplets matrix, int variables, double delta) {
+  for (std::size_t k = 0; k < matrix.values.size(); ++k)
+    if (matrix.rows[k] == matrix.columns[k] && matrix.rows[k] <= variables) matrix.values[k] += delta;
+  return matrix;
+}
+
+TEST(KktLdlSolver, AlternatingDelayedRowsAndInterleavedSystemsGiveFreshSessionsFactorsBitForBit) {
+  // One session refactorizes its system with and without regularization (the rows with zero diagonal come and
+  // go: the analyses come from the per-thread cache after the first of each), while another session of the same
+  // size but another structure factorizes in between. Every solve must equal, bit for bit, that of a fresh
+  // session that factorizes only that matrix.
+  const int variables = 20, constraints = 8;
+  const KktConstraintRowsHint hint(constraints);
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(variables + constraints, -1.0, 2.0);
+  // A fresh session's solution, or nothing when its factorization meets a zero pivot.
+  const auto fresh_solution = [&](const Triplets& matrix) -> std::optional<Eigen::VectorXd> {
+    Ma27Session fresh;
+    if (fresh.analyse(matrix) != 0 || fresh.factorize(matrix) != 0) return std::nullopt;
+    return fresh.solve(rhs);
+  };
+  std::mt19937_64 rng(5);
+  Triplets plain, filled, other;
+  std::optional<Eigen::VectorXd> plain_solution, filled_solution, other_solution;
+  for (int draw = 0; draw < 200 && !(plain_solution && filled_solution && other_solution); ++draw) {
+    plain = random_kkt(rng, variables, constraints, false, false, 4.0);
+    filled = regularized(plain, variables, 1e-4);
+    other = random_kkt(rng, variables, constraints, false, false, 4.0);
+    bool zero_diagonal = false;
+    for (int i = 0; i < variables; ++i) zero_diagonal = zero_diagonal || plain.dense()(i, i) == 0.0;
+    if (!zero_diagonal) continue;
+    plain_solution = fresh_solution(plain);
+    filled_solution = fresh_solution(filled);
+    other_solution = fresh_solution(other);
+  }
+  ASSERT_TRUE(plain_solution && filled_solution && other_solution);
+  Ma27Session session, interleaved;
+  ASSERT_EQ(session.analyse(plain), 0);
+  ASSERT_EQ(interleaved.analyse(other), 0);
+  for (int round = 0; round < 6; ++round) {
+    const bool with_delta = round % 2 == 1;
+    ASSERT_EQ(session.factorize(with_delta ? filled : plain), 0) << "round " << round;
+    for (int i = 0; i < plain.n; ++i)
+      ASSERT_EQ(session.solve(rhs)[i], (with_delta ? *filled_solution : *plain_solution)[i]) << "round " << round << ", row " << i;
+    ASSERT_EQ(interleaved.factorize(other), 0);
+    for (int i = 0; i < other.n; ++i) ASSERT_EQ(interleaved.solve(rhs)[i], (*other_solution)[i]) << "round " << round;
+  }
+  EXPECT_LT((plain.dense() * *plain_solution - rhs).norm(), 1e-8 * plain.dense().norm());
 }
 
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {

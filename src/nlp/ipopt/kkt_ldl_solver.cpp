@@ -8,6 +8,7 @@ extern "C" {
 }
 
 #include <algorithm>
+#include <atomic>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -66,15 +67,20 @@ struct FactorLayout {
   std::int64_t real_size() const { return value_workspace() + n; }
 };
 
-// IKEEP (3n, kept by the caller from the analysis on): AMD's ordering; which rows the ordering in IW delays; and
+// IKEEP (3n, kept by the caller from the analysis on): AMD's ordering; which rows the ordering in IW delays;
 // whether IW holds an analysis for those rows (set by a factorization, cleared by the analysis and whenever IW
-// is found too small, because the caller then gives a fresh IW).
+// is found too small, because the caller then gives a fresh IW); and, for n >= 2, the number the analysis gave
+// the system (its analyses are cached under it, below; 0: none).
 struct KeepLayout {
   int* keep;
   int n;
   int* fill_reducing_order() const { return keep; }
   int* delayed_rows() const { return keep + n; }
   int& analysis_in_iw() const { return keep[2 * static_cast<std::ptrdiff_t>(n)]; }
+  int system() const { return n >= 2 ? keep[2 * static_cast<std::ptrdiff_t>(n) + 1] : 0; }
+  void set_system(int number) const {
+    if (n >= 2) keep[2 * static_cast<std::ptrdiff_t>(n) + 1] = number;
+  }
 };
 
 // The pattern of A + A' without the diagonal, by columns, 0-based (duplicates kept: AMD accepts them).
@@ -193,13 +199,74 @@ void analyse_into(int n, int nz, const int* rows, const int* columns, const int*
                iw + layout.column_counts(), iw + layout.flag_workspace(), nullptr, nullptr);
 }
 
-// The number of nonzeros below L's diagonal for the ordering `order` (the symbolic analysis on scratch space).
-std::int64_t factor_nonzeros(int n, int nz, const int* rows, const int* columns, const int* order) {
+// The analysis of one system for one set of delayed rows: IW's analysis part as analyse_into() writes it for
+// FactorLayout{n, nz, 0} (which puts L's rows nowhere) up to its work space, and the nonzeros below L's diagonal.
+struct Analysis {
+  int system = 0;  // KeepLayout::system()
+  std::vector<char> delayed;
+  std::int64_t factor_nonzeros = 0;
+  std::vector<int> iw;
+};
+
+// The analysis of the ordering `order` (the symbolic analysis on scratch space).
+Analysis analysis_of(int n, int nz, const int* rows, const int* columns, const int* order) {
   const FactorLayout layout{n, nz, 0};
-  std::vector<int> scratch(static_cast<std::size_t>(layout.integer_size()));
-  // With factor_nonzeros 0 the layout puts L's rows nowhere: only the pattern and tree are computed.
-  analyse_into(n, nz, rows, columns, order, layout, scratch.data());
-  return scratch[layout.factor_columns() + n];
+  Analysis analysis;
+  analysis.iw.resize(static_cast<std::size_t>(layout.integer_size()));
+  analyse_into(n, nz, rows, columns, order, layout, analysis.iw.data());
+  analysis.factor_nonzeros = analysis.iw[layout.factor_columns() + n];
+  analysis.iw.resize(static_cast<std::size_t>(layout.pattern_workspace()));
+  return analysis;
+}
+
+// Copies `analysis` into IW laid out for its factor (the caller checked the size).
+void copy_into(const Analysis& analysis, const FactorLayout& layout, int* iw) {
+  const FactorLayout without_factor{layout.n, layout.nz, 0};
+  const int* from = analysis.iw.data();
+  std::copy(from + layout.permutation(), from + layout.factor_rows(), iw + layout.permutation());
+  std::copy(from + without_factor.matrix_columns(), from + without_factor.pattern_workspace(),
+            iw + layout.matrix_columns());
+}
+
+// The analyses last computed on this thread, most recent last. Ipopt's regularization fills and empties the zero
+// diagonals of variables that enter linearly (spline-opt's extra knots' positions), so the delayed rows of one
+// system alternate between a few sets and each change meant a new ordering and symbolic analysis: 34 of 79
+// factorizations on spline-opt's 10-waypoint walk. A cached analysis is the one that would be recomputed, so the
+// factors are the same bit for bit.
+constexpr std::size_t kCachedAnalyses = 4;
+thread_local std::vector<Analysis> recent_analyses;
+
+const Analysis& remembered(Analysis analysis) {
+  if (recent_analyses.size() >= kCachedAnalyses) recent_analyses.erase(recent_analyses.begin());
+  recent_analyses.push_back(std::move(analysis));
+  return recent_analyses.back();
+}
+
+// The analysis of the system numbered `system` (0: none, never found in the cache) with `delayed` rows: cached,
+// or computed (and cached); `pattern` is symmetric_pattern()'s, if the caller has it.
+const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns, const int* fill_reducing_order,
+                             int system, const std::vector<char>& delayed, const SymmetricPattern* pattern = nullptr) {
+  if (system != 0)
+    for (auto analysis = recent_analyses.begin(); analysis != recent_analyses.end(); ++analysis)
+      if (analysis->system == system && analysis->delayed == delayed) {
+        std::rotate(analysis, analysis + 1, recent_analyses.end());  // the most recent last
+        return recent_analyses.back();
+      }
+  std::vector<int> order(static_cast<std::size_t>(n));
+  delayed_order(n, pattern != nullptr ? *pattern : symmetric_pattern(n, nz, rows, columns), fill_reducing_order,
+                delayed, order.data());
+  Analysis analysis = analysis_of(n, nz, rows, columns, order.data());
+  analysis.system = system;
+  analysis.delayed = delayed;
+  return remembered(std::move(analysis));
+}
+
+// A new number for a system being analysed (never 0).
+int next_system_number() {
+  static std::atomic<int> last{0};
+  int number = ++last;
+  while (number == 0) number = ++last;
+  return number;
 }
 
 void clear_info(int* info) { std::fill(info, info + kInfoLength, 0); }
@@ -246,10 +313,11 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
       info[0] = kRealSpaceTooSmall;
       return;
     }
+    kept.set_system(next_system_number());
     const std::vector<char> delayed = zero_diagonal_rows(n, nz, rows, columns, nullptr);
-    std::vector<int> order(static_cast<std::size_t>(n));
-    delayed_order(n, pattern, kept.fill_reducing_order(), delayed, order.data());
-    const FactorLayout layout{n, nz, factor_nonzeros(n, nz, rows, columns, order.data())};
+    const Analysis& analysis =
+        analysis_for(n, nz, rows, columns, kept.fill_reducing_order(), kept.system(), delayed, &pattern);
+    const FactorLayout layout{n, nz, analysis.factor_nonzeros};
     if (layout.integer_size() > INT_MAX || layout.real_size() > INT_MAX) {
       info[0] = kRealSpaceTooSmall;
       return;
@@ -280,9 +348,9 @@ void factorize(int* n_in, int* nz_in, const int* rows, const int* columns, doubl
                                   [](char flag, int kept_flag) { return flag == kept_flag; });
     if (!reuse) {
       kept.analysis_in_iw() = 0;
-      std::vector<int> order(static_cast<std::size_t>(n));
-      delayed_order(n, symmetric_pattern(n, nz, rows, columns), kept.fill_reducing_order(), delayed, order.data());
-      const FactorLayout layout{n, nz, factor_nonzeros(n, nz, rows, columns, order.data())};
+      const Analysis& analysis =
+          analysis_for(n, nz, rows, columns, kept.fill_reducing_order(), kept.system(), delayed);
+      const FactorLayout layout{n, nz, analysis.factor_nonzeros};
       if (layout.integer_size() > *iw_size) {
         info[0] = kIntegerSpaceTooSmall;
         info[1] = static_cast<int>(std::min<std::int64_t>(layout.integer_size(), INT_MAX));
@@ -293,7 +361,7 @@ void factorize(int* n_in, int* nz_in, const int* rows, const int* columns, doubl
         info[1] = static_cast<int>(std::min<std::int64_t>(layout.real_size(), INT_MAX));
         return;
       }
-      analyse_into(n, nz, rows, columns, order.data(), layout, iw);
+      copy_into(analysis, layout, iw);
       iw[0] = FactorLayout::magic;
       iw[1] = n;
       iw[2] = nz;

@@ -7,13 +7,15 @@
 // ten to thirty) its fixed cost per factorization is most of an iteration's time. kkt_ldl_solver.cpp
 // implements MA27's calling convention (HSL's MA27 specification: analyse, factorize, solve; INFO(15) the
 // number of negative pivots, which Ipopt's inertia correction reads) with SuiteSparse's CAMD ordering and LDL
-// factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so it
-// holds no state of its own and any number of systems may be factorized at once.
+// factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so any
+// number of systems may be factorized at once; its only state of its own is a per-thread cache of the last few
+// analyses (an ordering and symbolic factorization for one system and one set of delayed rows, below).
 //
 // LDL does not pivot; the ordering is AMD's. A row with a zero diagonal (Ipopt's constraint rows, see
 // KktConstraintRowsHint, and variables that enter linearly without bounds) that AMD would eliminate before all
 // of its neighbours moves to just after the first of them, whose elimination fills that diagonal; the
-// analysis is redone only when the set of such rows changes. The pivots follow Sylvester's law of inertia, so
+// analysis is redone only when the set of such rows changes, and taken from the cache when that set is one
+// of the last few the system had. The pivots follow Sylvester's law of inertia, so
 // the number of negative ones is the matrix's, as Ipopt's inertia correction requires, unless rounding flips
 // a tiny one. A zero or non-finite pivot is reported as singularity, which Ipopt answers by regularizing.
 // MA27's pivot threshold CNTL(1) is accepted and not used. Accuracy is not guaranteed on these
