@@ -400,6 +400,39 @@ TEST(SplineOpt, AcceptedUnpivotedStallsGiveMumpsAnswers) {
       << "no run stalled: the test no longer exercises an accepted stall";
 }
 
+// The default adapter with NlpRunOptions::accept_unpivoted_stall off: a stalled unpivoted run is rerun by MUMPS from
+// the start, as every method's runs are.
+class NoStallAcceptanceBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions rerun = options;
+    rerun.accept_unpivoted_stall = false;
+    return detail::ipopt_backend().solve(nlp, start, rerun);
+  }
+};
+
+// With accept_unpivoted_stall, an unpivoted run stalled at Ipopt's acceptable level is continued by MUMPS from its
+// point and multipliers instead of rerun from the start: on the 100-waypoint walk of seed 1 both of spline-opt's runs
+// stall there (docs/spline-opt.md); fewer iterations, and MUMPS' own answer to 1e-9 relative.
+TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
+  const Problem problem = bench::arm_walk(100, 1);
+  const SolveResult continued = solve(problem, "spline-opt");
+  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
+  SolveOptions options;
+  const NoStallAcceptanceBackend rerun_from_start;
+  options.nlp_backend = &rerun_from_start;
+  const SolveResult rerun = solve(problem, "spline-opt", options);
+  ASSERT_EQ(rerun.termination, Termination::success) << rerun.status;
+  const MumpsOnlyBackend mumps_only;
+  options.nlp_backend = &mumps_only;
+  const SolveResult mumps = solve(problem, "spline-opt", options);
+  ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
+  EXPECT_LT(continued.nlp.iterations, rerun.nlp.iterations) << "no run was continued: the test no longer exercises it";
+  EXPECT_NEAR(continued.trajectory.duration(), rerun.trajectory.duration(), 1e-9 * rerun.trajectory.duration());
+  EXPECT_NEAR(continued.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+}
+
 TEST(SplineOpt, NloptAgreesAndColdStartsAreReported) {
   const Problem problem = with_jerk(testing::make_problem({{0, 0}, {1, 0.5}, {2, 0}, {1.5, -1}}, {1, 1}, {2, 2}), 5.0);
   SolveOptions options;

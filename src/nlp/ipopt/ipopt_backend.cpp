@@ -86,12 +86,22 @@ constexpr double kStallConstraintViolation = 1e-10;
 constexpr int kStallIterations = 3;
 constexpr const char* kStoppedNearTolerance = "Stopped_Near_Tolerance";
 
+// Multipliers of the constraints and variable bounds at a point, as Ipopt defines them (Lagrangian
+// f + lambda' g - z_lower' (x - x_lower) + z_upper' (x - x_upper)).
+struct Multipliers {
+  std::vector<double> constraints, lower_bounds, upper_bounds;
+};
+
 // Forwards every call to the formulation.
 class ForwardingTnlp : public Ipopt::TNLP {
  public:
-  ForwardingTnlp(const SparseNlp& nlp, std::span<const double> start, Clock::time_point deadline,
-                 bool stop_near_tolerance)
-      : nlp_(nlp), start_(start.begin(), start.end()), deadline_(deadline), stop_near_tolerance_(stop_near_tolerance) {}
+  ForwardingTnlp(const SparseNlp& nlp, std::span<const double> start, const Multipliers* start_multipliers,
+                 Clock::time_point deadline, bool stop_near_tolerance)
+      : nlp_(nlp),
+        start_(start.begin(), start.end()),
+        start_multipliers_(start_multipliers),
+        deadline_(deadline),
+        stop_near_tolerance_(stop_near_tolerance) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& jacobian_nonzeros, Ipopt::Index& hessian_nonzeros,
                     IndexStyleEnum& index_style) override {
@@ -108,9 +118,22 @@ class ForwardingTnlp : public Ipopt::TNLP {
     nlp_.constraint_bounds({g_lower, static_cast<std::size_t>(m)}, {g_upper, static_cast<std::size_t>(m)});
     return true;
   }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
-                          bool, Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool init_z, Ipopt::Number* z_lower,
+                          Ipopt::Number* z_upper, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
     std::copy(start_.begin(), start_.begin() + n, x);
+    // Ipopt asks for multipliers only with warm_start_init_point, which set_run_options sets only with them.
+    if (init_z || init_lambda) {
+      const Multipliers* given = start_multipliers_;
+      if (given == nullptr || given->lower_bounds.size() != static_cast<std::size_t>(n) ||
+          given->upper_bounds.size() != static_cast<std::size_t>(n) ||
+          given->constraints.size() != static_cast<std::size_t>(m))
+        return false;
+      if (init_z) {
+        std::copy(given->lower_bounds.begin(), given->lower_bounds.end(), z_lower);
+        std::copy(given->upper_bounds.begin(), given->upper_bounds.end(), z_upper);
+      }
+      if (init_lambda) std::copy(given->constraints.begin(), given->constraints.end(), lambda);
+    }
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& value) override {
@@ -160,21 +183,29 @@ class ForwardingTnlp : public Ipopt::TNLP {
     timed_out_ = true;
     return false;
   }
-  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_lower,
+                         const Ipopt::Number* z_upper, Ipopt::Index m, const Ipopt::Number*, const Ipopt::Number* lambda,
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status_ = status;
     solution_.assign(x, x + n);
+    multipliers_ = {};
+    if (z_lower != nullptr && z_upper != nullptr && lambda != nullptr) {
+      multipliers_.lower_bounds.assign(z_lower, z_lower + n);
+      multipliers_.upper_bounds.assign(z_upper, z_upper + n);
+      multipliers_.constraints.assign(lambda, lambda + m);
+    }
   }
 
   Ipopt::SolverReturn status() const { return status_; }
   bool timed_out() const { return timed_out_; }
   bool stopped_near_tolerance() const { return stopped_near_tolerance_; }
   const std::vector<double>& solution() const { return solution_; }
+  const Multipliers& multipliers() const { return multipliers_; }
 
  private:
   const SparseNlp& nlp_;
   std::vector<double> start_;
+  const Multipliers* start_multipliers_;
   Clock::time_point deadline_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   bool timed_out_ = false;
@@ -182,6 +213,7 @@ class ForwardingTnlp : public Ipopt::TNLP {
   int near_tolerance_iterations_ = 0;
   bool stopped_near_tolerance_ = false;
   std::vector<double> solution_;
+  Multipliers multipliers_;
 };
 
 // Options that are the same for every run.
@@ -213,6 +245,12 @@ void set_fixed_options(Ipopt::OptionsList& list) {
 // iterations are spent on the last digits, not on walking the barrier down (docs/blend-opt.md: from the
 // forward-backward plan, 1,000-waypoint walk 21 -> 14 iterations against mu_init 1e-6).
 constexpr double kNearOptimalMuInit = 1e-11;
+// MUMPS' run from a stalled unpivoted run's point and multipliers (solve_with_ipopt): the initial barrier parameter,
+// and how far the point and the multipliers are pushed off their bounds (Ipopt's defaults, 1e-3, would undo the
+// start). Measured on three stalled walks (10 and 100 waypoints, without jerk): mu_init 1e-9 gave MUMPS' own
+// durations to 2e-15 in 5-7 iterations; 1e-11 took 2-4 iterations but stopped up to 1.4e-9 longer.
+constexpr double kStalledPointMuInit = 1e-9;
+constexpr double kStalledPointPush = 1e-9;
 
 
 // The linear solvers for Ipopt's KKT systems, in the order they are tried.
@@ -220,7 +258,9 @@ enum class KktSolver { suitesparse_ldl, mumps };
 
 // Options that depend on the run. Every one of them is set on every run (to Ipopt's default where the run
 // does not need another value), so that a reused application carries nothing over from the previous run.
-void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, KktSolver kkt_solver) {
+// With `with_multipliers`, the run starts from given multipliers as well as from the point (warm_start_init_point).
+void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, KktSolver kkt_solver,
+                     bool with_multipliers) {
   list.SetStringValue("linear_solver", kkt_solver == KktSolver::suitesparse_ldl ? "ma27" : "mumps");
   list.SetIntegerValue("max_iter", std::max(0, options.max_iterations));
   list.SetNumericValue("max_cpu_time", std::max(1e-3, options.max_solve_time));
@@ -228,7 +268,14 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, Kkt
   // which is kept near its point by a small initial barrier and bound push. The adaptive update on request
   // (NlpRunOptions::adaptive_barrier).
   list.SetStringValue("mu_strategy", options.adaptive_barrier ? "adaptive" : "monotone");
-  list.SetNumericValue("mu_init", options.warm_start ? (options.near_optimal_start ? kNearOptimalMuInit : 1e-6) : 0.1);
+  list.SetNumericValue("mu_init", with_multipliers              ? kStalledPointMuInit
+                                  : !options.warm_start         ? 0.1
+                                  : options.near_optimal_start ? kNearOptimalMuInit
+                                                                : 1e-6);
+  list.SetStringValue("warm_start_init_point", with_multipliers ? "yes" : "no");
+  for (const char* push : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+                           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+    list.SetNumericValue(push, with_multipliers ? kStalledPointPush : 1e-3);  // else Ipopt's defaults
   list.SetNumericValue("bound_push", options.warm_start ? 1e-8 : 1e-2);
   list.SetNumericValue("bound_frac", options.warm_start ? 1e-8 : 1e-2);
   // From a warm start the least-squares estimate of the constraint multipliers (one more factorization) does
@@ -258,18 +305,21 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> shared_application() {
   return app;
 }
 
-// One Ipopt run with one linear solver; the caller holds ipopt_mutex().
+// One Ipopt run with one linear solver, from `start_multipliers` as well as the point when given; the final
+// point's multipliers go to `final_multipliers` when given. The caller holds ipopt_mutex().
 NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options,
-                 Clock::time_point deadline, KktSolver kkt_solver) {
+                 Clock::time_point deadline, KktSolver kkt_solver, const Multipliers* start_multipliers = nullptr,
+                 Multipliers* final_multipliers = nullptr) {
   NlpRun run;
   const auto started = Clock::now();
-  Ipopt::SmartPtr<ForwardingTnlp> tnlp = new ForwardingTnlp(nlp, start, deadline, options.accept_unpivoted_stall && kkt_solver == KktSolver::suitesparse_ldl);
+  Ipopt::SmartPtr<ForwardingTnlp> tnlp = new ForwardingTnlp(
+      nlp, start, start_multipliers, deadline, options.accept_unpivoted_stall && kkt_solver == KktSolver::suitesparse_ldl);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = options.derivative_test ? new_application(options) : shared_application();
   if (Ipopt::IsNull(app)) {
     run.status = "Invalid_Option";
     return run;
   }
-  set_run_options(*app->Options(), options, kkt_solver);
+  set_run_options(*app->Options(), options, kkt_solver, start_multipliers != nullptr);
   if (options.derivative_test) {
     app->Options()->SetIntegerValue("max_iter", 0);
     Ipopt::SmartPtr<Ipopt::Journal> capture = new StringJournal(run.log, Ipopt::J_WARNING);
@@ -281,6 +331,7 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> statistics = app->Statistics(); Ipopt::IsValid(statistics))
     run.iterations = statistics->IterationCount();
   run.solution = tnlp->solution();
+  if (final_multipliers != nullptr) *final_multipliers = tnlp->multipliers();
   if (tnlp->timed_out()) {
     run.status = "Maximum_WallTime_Exceeded";
   } else if (tnlp->stopped_near_tolerance() && !run.solution.empty()) {
@@ -302,8 +353,11 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
 // With NlpRunOptions::unpivoted_kkt_factorization, SuiteSparse's factorization first (kkt_ldl_solver.hpp), and
 // MUMPS from the same start if that run does not converge: without pivoting, the factorization can lose the
 // accuracy the last iterations need (a wrong inertia near the optimum, so Ipopt regularizes and stalls at its
-// acceptable level), which MUMPS' pivoting keeps. The retry starts afresh so that its answer is MUMPS' own. The
-// run returned is the last one, with both runs' iterations and time.
+// acceptable level), which MUMPS' pivoting keeps. The retry starts afresh so that its answer is MUMPS' own. With
+// NlpRunOptions::accept_unpivoted_stall, a run stalled at Ipopt's acceptable level is first continued by MUMPS
+// from its point and multipliers (a few iterations where the retry took 24-54 on the spline-opt walks), and the
+// retry runs only if that does not reach Ipopt's tolerance. The run returned is the last one, with all runs'
+// iterations and time.
 NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
   const auto started = Clock::now();
   const auto deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_solve_time));
@@ -312,15 +366,28 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   if (!options.unpivoted_kkt_factorization || options.derivative_test)
     return run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
   const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
-  const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl);
+  Multipliers stalled_multipliers;
+  const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl, nullptr,
+                                 options.accept_unpivoted_stall ? &stalled_multipliers : nullptr);
   // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above,
   // not kept; a run stopped near the tolerance (accept_unpivoted_stall) is.
   const bool stalled_near_tolerance = first.status == kStoppedNearTolerance;
   if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
       Clock::now() >= deadline)
     return first;
+  int iterations = first.iterations;
+  if (options.accept_unpivoted_stall && first.status == solver_return_name(Ipopt::STOP_AT_ACCEPTABLE_POINT) &&
+      !stalled_multipliers.constraints.empty()) {
+    NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::mumps, &stalled_multipliers);
+    iterations += continued.iterations;
+    if (continued.status == solver_return_name(Ipopt::SUCCESS) || Clock::now() >= deadline) {
+      continued.iterations = iterations;
+      continued.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+      return continued;
+    }
+  }
   NlpRun retry = run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
-  retry.iterations += first.iterations;
+  retry.iterations += iterations;
   retry.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
   return retry;
 }
