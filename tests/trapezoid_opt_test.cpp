@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "laws/waypoint_velocity_timing.hpp"
+#include "methods/waypoints_within_tolerance.hpp"
 #include "test_support.hpp"
 #include "toptraj/problem_file.hpp"
 #include "toptraj/bang_coast_bang.hpp"
@@ -276,6 +277,64 @@ TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {
   const SolveResult nlopt = solve_ok(square, options);
   EXPECT_EQ(nlopt.termination, Termination::fallback);
   EXPECT_EQ(nlopt.status, "fallback: nlopt returned MAXEVAL_REACHED");
+}
+
+// `problem` with a copy of each interior waypoint in `after` inserted behind it, `distance` away [rad] in a random
+// direction.
+Problem with_near_repeated_waypoints(Problem problem, const std::vector<int>& after, double distance, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  std::vector<Eigen::VectorXd> points;
+  for (int k = 0; k < problem.waypoint_count(); ++k) {
+    points.push_back(problem.waypoint(k));
+    if (std::find(after.begin(), after.end(), k) == after.end()) continue;
+    Eigen::VectorXd direction(problem.joint_count());
+    for (double& component : direction) component = normal(rng);
+    points.push_back(problem.waypoint(k) + distance * direction.normalized());
+  }
+  problem.waypoints.resize(problem.joint_count(), static_cast<Eigen::Index>(points.size()));
+  for (std::size_t k = 0; k < points.size(); ++k) problem.waypoints.col(static_cast<Eigen::Index>(k)) = points[k];
+  return problem;
+}
+
+TEST(TrapezoidOptNearRepeated, CoveredWaypointsAreTheNearRepeatedOnesWithinTheTolerance) {
+  // 0 -- 1 -- 1 + 1e-8 -- 1 + 2e-8 (both covered by waypoint 1) -- 2 -- 2 + 1e-4 (not near-repeated) -- end + 1e-8
+  // (the last waypoint: never dropped).
+  Problem problem = make_problem({{0, 0}, {1, 0}, {1 + 1e-8, 0}, {1 + 2e-8, 0}, {2, 0}, {2 + 1e-4, 0}, {2 + 1e-4, 1e-8}},
+                                 {1, 1}, {1, 1}, 1e-3);
+  const detail::ThinnedWaypoints thinned = detail::drop_covered_waypoints(problem);
+  EXPECT_EQ(thinned.kept, (std::vector<int>{0, 1, 1, 1, 2, 3, 4}));
+  ASSERT_EQ(thinned.thinned.waypoint_count(), 5);
+  EXPECT_EQ(thinned.thinned.waypoint(2), problem.waypoint(4));
+  EXPECT_EQ(thinned.waypoint_times({0.0, 1.0, 2.0, 3.0, 4.0}), (std::vector<double>{0.0, 1.0, 1.0, 1.0, 2.0, 3.0, 4.0}));
+  problem.tolerance = 1e-8;  // covers waypoint 2 (1e-8 from waypoint 1), not 3 (2e-8 from it)
+  EXPECT_EQ(detail::drop_covered_waypoints(problem).kept, (std::vector<int>{0, 1, 1, 2, 3, 4, 5}));
+  problem.tolerance = 0.0;  // half the check's 1e-9 slack covers nothing here
+  EXPECT_FALSE(detail::drop_covered_waypoints(problem).any());
+}
+
+TEST(TrapezoidOptNearRepeated, CoveredWaypointsCostNothing) {
+  // Near-repeated waypoints made the NLP degenerate: on these problems, with copies 1e-8 rad away, Ipopt needed
+  // thousands of iterations and ended in the time limit (docs/trapezoid-opt.md, "Near-repeated waypoints").
+  std::mt19937_64 rng(2020);
+  RandomProblemOptions random;
+  random.min_waypoints = 5;
+  random.max_waypoints = 10;
+  random.min_joints = 3;
+  SolveOptions options;
+  options.max_solve_time = 5.0;  // a degenerate run ends in a fallback long before the default 30 s
+  for (int trial = 0; trial < 6; ++trial) {
+    Problem problem = random_problem(rng, random);
+    problem.tolerance = 1e-7;
+    const SolveResult plain = solve_ok(problem, options);
+    const Problem repeated = with_near_repeated_waypoints(problem, {1, problem.waypoint_count() / 2}, 1e-8, rng);
+    const SolveResult result = solve_ok(repeated, options);
+    EXPECT_EQ(result.termination, Termination::success) << "trial " << trial << ": " << result.status;
+    EXPECT_EQ(result.check.first_failure(repeated), "") << "trial " << trial;
+    EXPECT_EQ(result.trajectory.duration(), plain.trajectory.duration()) << "trial " << trial << ": the same NLP";
+    // The copies, passed within their distance by their originals.
+    EXPECT_LE(result.check.max_deviation, 1e-8 + 1e-14) << "trial " << trial;
+    EXPECT_EQ(result.trajectory.waypoint_times().size(), static_cast<std::size_t>(repeated.waypoint_count()));
+  }
 }
 
 TEST(TrapezoidOpt, ReportsWarmAndColdStatistics) {

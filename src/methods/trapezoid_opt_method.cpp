@@ -18,6 +18,7 @@
 #include "laws/waypoint_velocity_timing.hpp"
 #include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
+#include "methods/waypoints_within_tolerance.hpp"
 #include "nlp/trapezoid_nlp.hpp"
 #include "toptraj/cubic_spline.hpp"
 
@@ -91,9 +92,8 @@ std::optional<CheckedStart> best_warm_start(const Problem& problem, std::string&
   return std::nullopt;
 }
 
-}  // namespace
-
-MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& options) {
+// trapezoid-opt on a problem whose every waypoint is passed exactly.
+MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
   std::string why;
   std::optional<CheckedStart> warm = best_warm_start(problem, why);
   if (!warm) return method_failure("no feasible warm start: " + why);
@@ -136,6 +136,20 @@ MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& opti
                             : first;
   add_attempt_cost(used.nlp, (&used == &second ? first : second).nlp);
   return std::move(used);
+}
+
+}  // namespace
+
+MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& options) {
+  // Waypoints that the tolerance already covers get no segment of their own (methods/waypoints_within_tolerance.hpp).
+  const ThinnedWaypoints thinned = drop_covered_waypoints(problem);
+  if (!thinned.any()) return time_through_every_waypoint(problem, options);
+  MethodOutcome outcome = time_through_every_waypoint(thinned.thinned, options);
+  const std::vector<double>& times = outcome.trajectory.waypoint_times();
+  if (static_cast<int>(times.size()) == thinned.thinned.waypoint_count())
+    outcome.trajectory.set_waypoint_times(thinned.waypoint_times(times));
+  outcome.check.reset();  // it was for the thinned problem: solve() checks against this one
+  return outcome;
 }
 
 }  // namespace toptraj::detail
