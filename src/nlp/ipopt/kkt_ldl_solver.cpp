@@ -232,7 +232,7 @@ void copy_into(const Analysis& analysis, const FactorLayout& layout, int* iw) {
 // diagonals of variables that enter linearly (spline-opt's extra knots' positions), so the delayed rows of one
 // system alternate between a few sets and each change meant a new ordering and symbolic analysis: 34 of 79
 // factorizations on spline-opt's 10-waypoint walk. A cached analysis is the one that would be recomputed, so the
-// factors are the same bit for bit.
+// factors are the same bit for bit. Emptied when a KktConstraintRowsHint ends (one Ipopt solve of the adapter).
 constexpr std::size_t kCachedAnalyses = 4;
 thread_local std::vector<Analysis> recent_analyses;
 
@@ -440,6 +440,10 @@ KktConstraintRowsHint::KktConstraintRowsHint(int constraint_count) : previous_(c
   constraint_rows_hint = constraint_count;
 }
 
-KktConstraintRowsHint::~KktConstraintRowsHint() { constraint_rows_hint = previous_; }
+KktConstraintRowsHint::~KktConstraintRowsHint() {
+  constraint_rows_hint = previous_;
+  // The cached analyses serve the solve that ends here; a large system's would otherwise stay in memory.
+  std::vector<Analysis>().swap(recent_analyses);
+}
 
 }  // namespace toptraj::detail

@@ -42,7 +42,7 @@ void solve(int* n, double* a, int* a_size, int* iw, int* iw_size, double* work, 
 }  // namespace kkt_ldl_ma27
 
 /// While one exists on a thread, systems analysed on that thread take their last `constraint_count` rows for
-/// constraint rows: Ipopt's augmented systems order their rows as variables, slacks, equality and inequality
+/// constraint rows (and when it ends, the thread's cached analyses are freed): Ipopt's augmented systems order their rows as variables, slacks, equality and inequality
 /// constraints, in the original problem and in the restoration phase. Without one, the ordering is AMD's
 /// alone, which may meet a zero pivot and then relies on Ipopt's regularization.
 class KktConstraintRowsHint {
