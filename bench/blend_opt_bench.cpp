@@ -4,10 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 #include "arm_walk.hpp"
@@ -24,45 +21,11 @@ using namespace toptraj;
 using bench::time_method_solve;
 using bench::arm_walk;
 
-// Seeded walks per size: 7 up to 1,000 waypoints, 3 at 10,000.
-int walk_count(int waypoints) { return waypoints >= 10'000 ? 3 : 7; }
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2.0;
-}
-
-// The whole method (warm start, NLP, repair, build, exact check) on several seeded walks of one size; each
-// iteration solves every walk once. Counters: median over the walks of each walk's best time [ms], median
-// iterations, how many walks ended other than `success`, and how many used SLSQP's run (NlpStatistics::solver).
+// The whole method (warm start, NLP, repair, build, exact check) on the seeded walks (bench::time_method_on_walks).
 void BM_BlendOptWalks(benchmark::State& state, NlpSolver solver) {
-  const int waypoints = static_cast<int>(state.range(0));
-  std::vector<Problem> problems;
-  for (int seed = 1; seed <= walk_count(waypoints); ++seed) problems.push_back(arm_walk(waypoints, seed));
   SolveOptions options;
   options.nlp_solver = solver;
-  std::vector<double> best_ms(problems.size(), std::numeric_limits<double>::infinity());
-  std::vector<double> iterations(problems.size());
-  int not_success = 0, slsqp = 0;
-  for (auto _ : state) {
-    not_success = 0;
-    slsqp = 0;
-    for (std::size_t p = 0; p < problems.size(); ++p) {
-      const auto started = std::chrono::steady_clock::now();
-      const SolveResult result = solve(problems[p], "blend-opt", options);
-      const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-      benchmark::DoNotOptimize(result);
-      best_ms[p] = std::min(best_ms[p], elapsed);
-      iterations[p] = result.nlp.iterations;
-      not_success += result.termination != Termination::success;
-      slsqp += result.nlp.solver == "nlopt";
-    }
-  }
-  state.counters["median_ms"] = median(best_ms);
-  state.counters["iterations"] = median(iterations);
-  state.counters["not_success"] = not_success;
-  state.counters["slsqp_runs"] = slsqp;
+  bench::time_method_on_walks(state, "blend-opt", options);
 }
 
 // The whole method on the single walk of each size (seed 0).

@@ -1,5 +1,6 @@
-// trapezoid-opt at scale: 7 joints, 10 / 100 / 1,000 waypoints of the arm walk, passed exactly (tolerance 0).
-// Targets (issue 8): 10 waypoints <= 5 ms, 1,000 waypoints <= 1 s, cost linear in the waypoints.
+// trapezoid-opt at scale: 7 joints, 10 / 100 / 1,000 waypoints of the arm walk, passed exactly (tolerance 0), and the
+// seeded walks of 10 to 10,000 waypoints. Targets (issue 8): 10 waypoints <= 5 ms, 1,000 waypoints <= 1 s, cost
+// linear in the waypoints; issue 10 (blend-opt's, median over seeded walks): 2 / 40 / 150 ms, 2 s at 10,000.
 
 #include <benchmark/benchmark.h>
 
@@ -28,6 +29,10 @@ void BM_TrapezoidOptSolve(benchmark::State& state, NlpSolver solver) {
   options.nlp_solver = solver;
   time_method_solve(state, problem, "trapezoid-opt", options);
 }
+
+// The whole method on the seeded walks (bench::time_method_on_walks; the walks' tolerance is not used by
+// trapezoid-opt: it has no near-repeated waypoints to cover).
+void BM_TrapezoidOptWalks(benchmark::State& state) { bench::time_method_on_walks(state, "trapezoid-opt"); }
 
 // trapezoid-stop on the same problem, for the ratio.
 void BM_TrapezoidStopSolve(benchmark::State& state) {
@@ -58,6 +63,8 @@ void BM_TrapezoidOptIpoptOnly(benchmark::State& state) {
   state.counters["constraints"] = nlp.constraint_count();
 }
 
+BENCHMARK(BM_TrapezoidOptWalks)
+    ->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK_CAPTURE(BM_TrapezoidOptSolve, ipopt, NlpSolver::ipopt)
     ->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_TrapezoidOptSolve, nlopt, NlpSolver::nlopt)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
