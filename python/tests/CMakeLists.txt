@@ -15,7 +15,8 @@ set(environment
 file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(test_file ${test_files})
   get_filename_component(name ${test_file} NAME_WE)
-  set(command ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+  # --confcutdir: no conftest.py above this folder is loaded (a stray /tmp/conftest.py broke a clone in /tmp).
+  set(command ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --confcutdir=${CMAKE_CURRENT_SOURCE_DIR} ${test_file})
   if(name STREQUAL "test_install")
     # Builds the whole library again through pip (minutes): only with the long runs.
     add_test(NAME python.${name}.long COMMAND ${command})
