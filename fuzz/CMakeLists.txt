@@ -24,7 +24,13 @@ if(TOPTRAJ_BUILD_TESTS)
   set(seeds ${CMAKE_CURRENT_BINARY_DIR}/solve_seeds)
   add_test(NAME fuzz_corpus.solve_seeds COMMAND make_solve_seeds ${seeds} ${PROJECT_SOURCE_DIR}/problems)
   set_tests_properties(fuzz_corpus.solve_seeds PROPERTIES LABELS unit FIXTURES_SETUP solve_seeds)
-  add_test(NAME fuzz_corpus.solve COMMAND solve_replay ${seeds} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/solve)
+  # Under a sanitizer (scripts/sanitize.sh, which .ci/run runs) one seed in 4; every kept regression still runs.
+  set(seed_stride 1)
+  if(TOPTRAJ_SANITIZE)
+    set(seed_stride 4)
+  endif()
+  add_test(NAME fuzz_corpus.solve
+           COMMAND solve_replay --every ${seed_stride} ${seeds} --every 1 ${CMAKE_CURRENT_SOURCE_DIR}/regressions/solve)
   set_tests_properties(fuzz_corpus.solve PROPERTIES LABELS unit FIXTURES_REQUIRED solve_seeds)
   add_test(NAME fuzz_corpus.problem_file
            COMMAND problem_file_replay ${PROJECT_SOURCE_DIR}/problems ${CMAKE_CURRENT_SOURCE_DIR}/regressions/problem_file)

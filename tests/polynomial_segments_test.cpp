@@ -19,6 +19,7 @@ namespace {
 
 using testing::kExact;
 using testing::kLimitRatioSlack;
+using testing::kSanitizerStride;
 
 /// End conditions of random segments: relative to the size of the data.
 constexpr double kEndCondition = 1e-10;
@@ -235,7 +236,8 @@ TEST(ShortestSegmentDuration, IsTheBoundAboveWhichLimitsHoldWithBoundaryVelociti
       };
       EXPECT_NEAR(ratio_at(*shortest), 1.0, kLimitRatioSlack) << "trial " << trial;
       const double step = *shortest / kGrid;
-      for (int k = 1; k <= 4 * kGrid; ++k)
+      // Under a sanitizer every tenth grid point above (k = 1, the one just above the bound, included).
+      for (int k = 1; k <= 4 * kGrid; k += kSanitizerStride)
         ASSERT_LE(ratio_at(*shortest + k * step), 1.0 + kLimitRatioSlack) << "trial " << trial << " k " << k;
       EXPECT_GT(ratio_at(*shortest - step), 1.0) << "trial " << trial;
       bool feasible_seen = false;

@@ -119,6 +119,15 @@ inline bool long_tests() {
   return value != nullptr && std::string(value) == "1";
 }
 
+/// 10 in a build under AddressSanitizer or ThreadSanitizer (scripts/sanitize.sh, which .ci/run runs), else 1. The
+/// slowest randomized tests check one draw in this many there: the same draws as the Release suite, fewer of them,
+/// so that the instrumented suite fits in .ci/run's budget. Every test still runs and can still fail.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr int kSanitizerStride = 10;
+#else
+inline constexpr int kSanitizerStride = 1;
+#endif
+
 /// Whether bundled_problems() includes the problems with a jerk limit (which most methods cannot meet).
 enum class JerkLimited { excluded, included };
 
