@@ -117,6 +117,20 @@ TEST(SampledCheck, CatchesTooFastTooLateAndMissedWaypoints) {
   expect_mentions(sampled_check_failure(result.trajectory, moving), "start velocity");
 }
 
+TEST(SampledCheck, JudgesPassageOnLongTrajectoriesAtTheirTimeResolution) {
+  // Soak problems with tiny accelerations (seed 6, combined kind): cubic-spline's answers, 1.1e6 s and 2.7e6 s long,
+  // pass every waypoint to the exact check's 1e-9 rad. Sampled at absolute times, whose rounding moves a position
+  // by the speed times an ulp of the duration (up to 2e-7 rad here), they were reported as missing a waypoint by
+  // 1.3e-9 rad: false violations of the 2026-12-20 soak.
+  for (std::int64_t index : {50779, 64819}) {
+    const SoakProblem drawn = draw_soak_problem(6, index);
+    const SolveResult result = solve(drawn.problem, "cubic-spline");
+    ASSERT_TRUE(result.is_usable()) << index << ": " << result.status;
+    EXPECT_GT(result.trajectory.duration(), 1e6) << index;
+    EXPECT_EQ(sampled_check_failure(result.trajectory, drawn.problem), "") << index;
+  }
+}
+
 TEST(SampledCheck, CatchesAJumpAndWaypointsOutOfOrder) {
   const Problem problem = square_corner(0.0);
   const SolveResult result = solve(problem, "trapezoid-stop");

@@ -181,13 +181,18 @@ std::string check_passage(const SampledTrajectory& sampled, const Problem& probl
   std::vector<Sample> samples;  // one per instant: a piece's end is the next piece's start
   for (const Sample& sample : sampled.samples())
     if (samples.empty() || sample.time > samples.back().time) samples.push_back(sample);
+  const double top_speed = problem.limits.velocity.norm();
+  // Positions are sampled at absolute times, whose rounding (an ulp of the duration) moves them by up to the top
+  // speed times that: on trajectories of 1e6 s and more (soak problems with tiny accelerations) it exceeds the
+  // exact check's 1e-9 rad, which evaluates each piece in its own time.
+  const double time_rounding = 4.0 * std::numeric_limits<double>::epsilon() * (samples.empty() ? 0.0 : samples.back().time);
   const double allowed = problem.tolerance + options.deviation_slack +
-                         2e-12 * std::max(1.0, problem.waypoints.cwiseAbs().maxCoeff());  // merged repeats
+                         2e-12 * std::max(1.0, problem.waypoints.cwiseAbs().maxCoeff()) +  // merged repeats
+                         top_speed * time_rounding;
   std::vector<Eigen::VectorXd> positions;
   positions.reserve(samples.size());
   for (const Sample& sample : samples) positions.push_back(sampled.state(sample, 0));
   const double infinity = std::numeric_limits<double>::infinity();
-  const double top_speed = problem.limits.velocity.norm();
   std::size_t from = 0;  // first sample index of the search
   double found_time = 0.0;
   for (int i = 1; i + 1 < problem.waypoint_count(); ++i) {
