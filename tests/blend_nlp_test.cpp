@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <regex>
 #include <set>
@@ -13,9 +14,11 @@
 #include "nlp/blend_nlp.hpp"
 #include "nlp/blend_nlp_acceleration_forms.hpp"
 #include "nlp/ipopt/ipopt_backend.hpp"
+#include "nlp/variable_scaled_nlp.hpp"
 #include "nlp_test_support.hpp"
 #include "test_support.hpp"
 #include "toptraj/blended_plan.hpp"
+#include "toptraj/trajectory_check.hpp"
 
 namespace toptraj {
 namespace {
@@ -161,6 +164,82 @@ TEST(BlendNlp, CornerKindsFollowTheGeometryAndTheTolerance) {
   EXPECT_EQ(BlendNlp(line, stop_at_every_corner_plan(line)).corner_kind(1), CornerKind::pass);
   const Problem reversal = make_problem({{0}, {1}, {0}}, {1}, {1}, 0.1);
   EXPECT_EQ(BlendNlp(reversal, stop_at_every_corner_plan(reversal)).corner_kind(1), CornerKind::blend);
+}
+
+// A path along a random line whose interior waypoints are moved off it by 1e-9 to 1e-5 rad, with a tolerance
+// of 1e-10 to 1e-7 rad: blend corners whose shortest blends last far less than the time unit.
+Problem near_collinear_problem(std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> joint_count(2, 7), waypoint_count(3, 10);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), coordinate(-1.0, 1.0), limit(0.5, 5.0);
+  const int joints = joint_count(rng), waypoints = waypoint_count(rng);
+  Eigen::VectorXd start(joints), direction(joints);
+  for (int j = 0; j < joints; ++j) {
+    start(j) = coordinate(rng);
+    direction(j) = coordinate(rng);
+  }
+  Problem problem;
+  problem.waypoints.resize(joints, waypoints);
+  double along = 0.0;
+  for (int i = 0; i < waypoints; ++i) {
+    problem.waypoints.col(i) = start + along * direction;
+    if (i > 0 && i + 1 < waypoints)
+      for (int j = 0; j < joints; ++j) problem.waypoints(j, i) += std::pow(10.0, -9.0 + 4.0 * unit(rng)) * coordinate(rng);
+    along += 0.05 + unit(rng);
+  }
+  problem.limits.velocity.resize(joints);
+  problem.limits.acceleration.resize(joints);
+  for (int j = 0; j < joints; ++j) {
+    problem.limits.velocity(j) = limit(rng);
+    problem.limits.acceleration(j) = limit(rng);
+  }
+  problem.tolerance = std::pow(10.0, -10.0 + 3.0 * unit(rng));
+  return problem.with_defaults();
+}
+
+int short_blend_corners(const BlendNlp& nlp, int waypoints) {
+  int count = 0;
+  for (int k = 1; k + 1 < waypoints; ++k) count += nlp.corner_kind(k) == CornerKind::short_blend;
+  return count;
+}
+
+TEST(BlendNlp, ShortBlendCornersAreOnlyThoseWithVeryShortBlends) {
+  const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}}, {1, 1}, {1, 1}, 0.05);
+  EXPECT_EQ(BlendNlp(square, stop_at_every_corner_plan(square), 1e-3).corner_kind(1), CornerKind::blend);
+  // A turn of 1e-6 rad at full speed: the blend lasts about 1e-6 of the time unit.
+  const Problem bent = make_problem({{0, 0}, {1, 1e-6}, {2, 0}}, {1, 1}, {1, 1}, 1e-9);
+  EXPECT_EQ(BlendNlp(bent, stop_at_every_corner_plan(bent), 1e-3).corner_kind(1), CornerKind::short_blend);
+  EXPECT_EQ(BlendNlp(bent, stop_at_every_corner_plan(bent)).corner_kind(1), CornerKind::blend) << "0: no short blends";
+  EXPECT_EQ(BlendNlp(bent, stop_at_every_corner_plan(bent)).short_blend_count(), 0);
+}
+
+// Derivatives in the variables the solver sees (VariableScaledNlp: a short blend's speeds and duration are
+// orders of magnitude below the others, and finite differences at unscaled random points drown in rounding).
+TEST(BlendNlp, ShortBlendDerivativesMatchFiniteDifferencesAndItsStopPlanIsFeasible) {
+  std::mt19937_64 rng(20261220);
+  int short_blends = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const Problem problem = near_collinear_problem(rng);
+    const BlendedPlan reference = stop_at_every_corner_plan(problem);
+    auto formulation = std::make_unique<BlendNlp>(problem, reference, 1e-3);
+    const BlendNlp& nlp = *formulation;
+    short_blends += short_blend_corners(nlp, problem.waypoint_count());
+    std::vector<double> scales = nlp.variable_scales();
+    const VariableScaledNlp scaled(std::move(formulation), std::move(scales));
+    expect_derivatives_match_finite_differences(scaled, random_point(scaled, rng), rng, "trial " + std::to_string(trial));
+    // The stop plan is a member: its variables satisfy every row, and its repaired plan keeps its duration.
+    const std::vector<double> x = nlp.variables_from_plan(reference);
+    std::vector<double> g_lower(nlp.constraint_count()), g_upper(nlp.constraint_count());
+    nlp.constraint_bounds(g_lower, g_upper);
+    const Eigen::VectorXd g = constraint_vector(nlp, x);
+    for (int r = 0; r < g.size(); ++r) {
+      EXPECT_GE(g(r), g_lower[r] - kFeasibilityRounding) << "trial " << trial << " row " << r;
+      EXPECT_LE(g(r), g_upper[r] + kFeasibilityRounding) << "trial " << trial << " row " << r;
+    }
+    BlendedPlan repaired;
+    EXPECT_EQ(nlp.repaired_plan(x, repaired), "") << "trial " << trial;
+    EXPECT_NEAR(plan_duration(problem, repaired), plan_duration(problem, reference), 1e-9 * plan_duration(problem, reference));
+  }
+  EXPECT_GT(short_blends, 60) << "the near-collinear corners must be short blends";
 }
 
 // The largest of the forms at (entry, exit), and 0 (the duration's own bound).

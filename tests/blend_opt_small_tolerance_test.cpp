@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "nlp/blend_nlp.hpp"
 #include "nlp/variable_scaled_nlp.hpp"
+#include "soak/soak_problems.hpp"
 #include "test_support.hpp"
 #include "toptraj/solve.hpp"
 
@@ -147,6 +150,21 @@ TEST(BlendOpt, ConvergesOnANearCollinearPathWithAVerySmallTolerance) {
   EXPECT_EQ(result.status, "ok");
   EXPECT_EQ(result.termination, Termination::success);
   EXPECT_LE(result.trajectory.duration(), solve(problem, "trapezoid-stop").trajectory.duration());
+}
+
+// Soak problems of seed 7 (kinds near-collinear and combined: 5 to 6 joints, 28 to 50 waypoints, tolerances 5e-10
+// and 1.2e-13, corner turns down to 1e-16) on which Ipopt ended in Restoration_Failed with the full corner rows
+// and blend-opt fell back (durations below: main at 4e4f39c). With their near-collinear corners passed as short
+// blends first, then refined, both converge (docs/blend-opt.md, "Short blends").
+TEST(BlendOpt, ConvergesOnSoakProblemsWithManyNearCollinearCornersAtTinyTolerances) {
+  const std::vector<std::pair<std::int64_t, double>> fallbacks_before = {{31, 7.59443690555254}, {269, 15.329608783609364}};
+  SolveOptions options;
+  options.max_solve_time = 300.0;  // whatever the machine's load
+  for (const auto& [index, fallback_duration] : fallbacks_before) {
+    const SolveResult result = solve(soak::draw_soak_problem(7, index).problem, "blend-opt", options);
+    EXPECT_EQ(result.termination, Termination::success) << index << ": " << result.status;
+    EXPECT_LT(result.trajectory.duration(), 0.6 * fallback_duration) << index;
+  }
 }
 
 }  // namespace

@@ -28,6 +28,15 @@ namespace {
 // (problems/random/random-0064.json: 5 of 40 coast, the NLP from it ends 5e-4 longer).
 constexpr double kNearOptimalCoastingShare = 0.9;
 
+// Corners whose shortest blend at their fastest speed lasts less than the first threshold (in the NLP's time
+// unit) are passed at one speed by that blend in a first run (CornerKind::short_blend): there the full corner
+// rows are differences of nearly equal terms, and Ipopt ended in Restoration_Failed or ran to its limits. The
+// restriction costs up to a few percent, so a converged first run is refined with the next thresholds, each from
+// the best answer so far and within kRefinementIterations (docs/blend-opt.md, "Short blends"; measured on soak
+// problems: 1e-3 alone converges on all, 1e-5 and 0 alone on few, the stages find the shortest of them).
+constexpr double kShortBlendStages[] = {1e-3, 1e-5, 0.0};
+constexpr int kRefinementIterations = 300;
+
 // A family member turned into a checked trajectory.
 struct CheckedPlan {
   BlendedPlan plan;
@@ -102,23 +111,43 @@ std::optional<CheckedPlan> best_warm_start(const Problem& problem, std::string& 
   return std::nullopt;
 }
 
+// Of two attempts at the same problem, the one with the shorter answer (on a tie the converged one), carrying
+// the other's cost too.
+MethodOutcome shorter_outcome(MethodOutcome first, MethodOutcome second) {
+  const bool second_better = second.trajectory.duration() < first.trajectory.duration() ||
+                             (second.trajectory.duration() == first.trajectory.duration() &&
+                              second.termination == Termination::success && first.termination != Termination::success);
+  MethodOutcome& used = second_better ? second : first;
+  add_attempt_cost(used.nlp, (second_better ? first : second).nlp);
+  return std::move(used);
+}
+
 }  // namespace
 
 MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options) {
   std::string why;
   std::optional<CheckedPlan> warm = best_warm_start(problem, why);
   if (!warm) return method_failure("no feasible warm start: " + why);
-  const BlendedPlan warm_plan = warm->plan;
-  const bool near_optimal = warm->near_optimal;
-  bool rescaled = false;  // whether the last attempt's solver saw rescaled variables
-  auto attempt = [&](CheckedTrajectory checked, bool rescale, const SolveOptions& run_options) {
-    return run_nlp_method(std::move(checked), [&] {
-      auto blend = std::make_unique<BlendNlp>(problem, warm_plan);
+  const auto started = std::chrono::steady_clock::now();
+  auto remaining_options = [&] {
+    SolveOptions remaining = options;
+    remaining.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return remaining;
+  };
+
+  bool rescaled = false;   // whether the last attempt's solver saw rescaled variables
+  int short_blends = 0;    // the last attempt's CornerKind::short_blend corners
+  // One solver run from `start`, a checked family member; `answer` receives the plan of its last checked point.
+  auto attempt = [&](const CheckedPlan& start, bool rescale, double short_blend_duration, const SolveOptions& run_options,
+                     std::optional<CheckedPlan>* answer = nullptr) {
+    return run_nlp_method(start.checked, [&] {
+      auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration);
       const BlendNlp& formulation = *blend;
+      short_blends = formulation.short_blend_count();
       NlpMethodParts parts;
-      parts.warm_variables = formulation.variables_from_plan(warm_plan);
+      parts.warm_variables = formulation.variables_from_plan(start.plan);
       parts.cold_variables = formulation.cold_start();
-      parts.near_optimal_start = near_optimal;
+      parts.near_optimal_start = start.near_optimal;
       // Measured on the bundled sets: the same durations as with MUMPS (docs/performance.md).
       parts.unpivoted_kkt_factorization = true;
       // Corners at tolerances far below the segment lengths have variables orders of magnitude below the
@@ -136,32 +165,56 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
       } else {
         parts.nlp = std::move(blend);
       }
-      parts.checked_solution = [&problem, &formulation, scaled_nlp](std::span<const double> y, std::string& rejected) {
+      parts.checked_solution = [&problem, &formulation, scaled_nlp, answer](std::span<const double> y, std::string& rejected) {
         const std::vector<double> x = scaled_nlp ? scaled_nlp->unscaled(y) : std::vector<double>(y.begin(), y.end());
         BlendedPlan plan;
         std::optional<CheckedTrajectory> checked;
         if (rejected = formulation.repaired_plan(x, plan); rejected.empty())
-          if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) checked = std::move(repaired->checked);
+          if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) {
+            checked = repaired->checked;
+            if (answer) *answer = std::move(repaired);
+          }
         return checked;
       };
       return parts;
     }, run_options);
   };
-  const auto started = std::chrono::steady_clock::now();
-  MethodOutcome first = attempt(warm->checked, true, options);
+  // Short blend corners first (kShortBlendStages); when that run falls back, the full formulation as well.
+  std::optional<CheckedPlan> answer;
+  MethodOutcome first = attempt(*warm, true, kShortBlendStages[0], options, &answer);
+  if (short_blends > 0 && first.termination == Termination::success) {
+    // Refinements, each from the best answer so far, with fewer corners restricted.
+    for (std::size_t stage = 1; stage < std::size(kShortBlendStages); ++stage) {
+      if (!answer || answer->checked.duration != first.trajectory.duration()) break;
+      SolveOptions refine = remaining_options();
+      if (refine.max_solve_time <= 0.0) break;
+      refine.max_iterations = std::min(refine.max_iterations, kRefinementIterations);
+      const CheckedPlan start = *answer;
+      std::optional<CheckedPlan> refined;
+      MethodOutcome next = attempt(start, true, kShortBlendStages[stage], refine, &refined);
+      // Only a converged refinement replaces the answer (a shorter last iterate of one that did not converge
+      // would turn a converged answer into a fallback).
+      if (next.termination != Termination::success || !(next.trajectory.duration() < first.trajectory.duration())) {
+        add_attempt_cost(first.nlp, next.nlp);
+        continue;
+      }
+      add_attempt_cost(next.nlp, first.nlp);
+      first = std::move(next);
+      answer = std::move(refined);
+    }
+    return first;
+  }
+  if (short_blends > 0) {
+    const SolveOptions rest = remaining_options();
+    if (rest.max_solve_time <= 0.0) return first;
+    first = shorter_outcome(std::move(first), attempt(*warm, true, 0.0, rest));
+  }
   if (first.termination != Termination::fallback || !rescaled) return first;
   // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
   // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
-  SolveOptions second_options = options;
-  second_options.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (second_options.max_solve_time <= 0.0) return first;
-  MethodOutcome second = attempt(std::move(warm->checked), false, second_options);
-  const bool second_better = second.trajectory.duration() < first.trajectory.duration() ||
-                             (second.trajectory.duration() == first.trajectory.duration() &&
-                              second.termination == Termination::success);
-  MethodOutcome& used = second_better ? second : first;
-  add_attempt_cost(used.nlp, (second_better ? first : second).nlp);
-  return std::move(used);
+  const SolveOptions rest = remaining_options();
+  if (rest.max_solve_time <= 0.0) return first;
+  return shorter_outcome(std::move(first), attempt(*warm, false, 0.0, rest));
 }
 
 }  // namespace toptraj::detail

@@ -17,6 +17,8 @@ constexpr double kCollinearDirectionGap = 1e-12;
 // units; where they are of the others' size the solver needs no help), never below the smallest scale.
 constexpr double kLargestSmallScale = 1e-4;
 constexpr double kSmallestVariableScale = 1e-12;
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+constexpr double kVelocityChangeRoundingUlps = 8.0;
 
 double geometric_mean(const std::vector<double>& values) {
   double log_sum = 0.0;
@@ -33,7 +35,8 @@ std::vector<int> moving_joints_of(const Eigen::VectorXd& first, const Eigen::Vec
 
 }  // namespace
 
-BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference) : problem_(problem), reference_(reference) {
+BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration)
+    : problem_(problem), reference_(reference) {
   const int segment_count = problem.segment_count();
   if (segment_count < 1) throw std::invalid_argument("problem.waypoints: need at least 2 waypoints, got " +
                                                      std::to_string(problem.waypoint_count()));
@@ -94,6 +97,15 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference) : probl
     if (corner.kind == CornerKind::blend) corner.deviation_scale = 1.0 / ((8.0 * tolerance) * (8.0 * tolerance));
     corner.moving_joints = moving_joints_of(corner.incoming, corner.outgoing);
     if (corner.kind == CornerKind::blend) {
+      const Eigen::VectorXd turn = corner.outgoing - corner.incoming;
+      corner.speed_per_duration = kInfinity;
+      for (int j : corner.moving_joints)
+        if (turn(j) != 0.0) corner.speed_per_duration = std::min(corner.speed_per_duration, acceleration_limits_(j) / std::abs(turn(j)));
+      corner.speed_cap = std::sqrt(8.0 * tolerance * corner.speed_per_duration / turn.norm());
+      const double fastest = std::min({corner.speed_cap, lines[k].speed_limit / speed_unit_, lines[k + 1].speed_limit / speed_unit_});
+      if (fastest / corner.speed_per_duration < short_blend_duration) corner.kind = CornerKind::short_blend;
+    }
+    if (corner.kind == CornerKind::blend) {
       std::vector<BlendAccelerationForm> forms;
       for (int j : corner.moving_joints) {
         const double alpha = -corner.incoming(j) / acceleration_limits_(j), beta = corner.outgoing(j) / acceleration_limits_(j);
@@ -139,6 +151,7 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference) : probl
       Corner& corner = corners_[i];
       corner.first_row = row;
       if (corner.kind == CornerKind::pass) row += 1;
+      if (corner.kind == CornerKind::short_blend) row += 2;
       if (corner.kind == CornerKind::blend) row += static_cast<int>(corner.acceleration_forms.size()) + 1;
     }
   }
@@ -163,10 +176,26 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference) : probl
   });
 }
 
+int BlendNlp::short_blend_count() const {
+  return static_cast<int>(std::count_if(corners_.begin(), corners_.end(),
+                                        [](const Corner& corner) { return corner.kind == CornerKind::short_blend; }));
+}
+
+double BlendNlp::corner_speed_limit(int k) const {
+  const double shared = std::min(segments_[k].speed_limit, segments_[k + 1].speed_limit);
+  return corners_[k].kind == CornerKind::short_blend ? std::min(shared, corners_[k].speed_cap) : shared;
+}
+
 double BlendNlp::blend_minimum_duration(const Corner& corner, double entry, double exit) const {
   double duration = 0.0;
-  for (int j : corner.moving_joints)
-    duration = std::max(duration, std::abs(exit * corner.outgoing(j) - entry * corner.incoming(j)) / acceleration_limits_(j));
+  for (int j : corner.moving_joints) {
+    const double into = entry * corner.incoming(j), out_of = exit * corner.outgoing(j);
+    // The velocity change plus its rounding, here and where the trajectory's pieces are built and checked: at a
+    // near-collinear corner it is a difference of nearly equal numbers, and a few ulps of them are a large
+    // part of it (an acceleration 5e-6 above its limit otherwise).
+    const double change = std::abs(out_of - into) + kVelocityChangeRoundingUlps * kEpsilon * (std::abs(out_of) + std::abs(into));
+    duration = std::max(duration, change / acceleration_limits_(j));
+  }
   return duration;
 }
 
@@ -207,8 +236,12 @@ void BlendNlp::variable_bounds(std::span<double> lower, std::span<double> upper)
         upper[corner.entry] = upper[corner.exit] = upper[corner.duration] = 0.0;
         break;
       case CornerKind::pass:
-        upper[corner.entry] = upper[corner.exit] = std::min(incoming_limit, outgoing_limit);
+        upper[corner.entry] = upper[corner.exit] = corner_speed_limit(k);
         upper[corner.duration] = 0.0;
+        break;
+      case CornerKind::short_blend:
+        upper[corner.entry] = upper[corner.exit] = corner_speed_limit(k);
+        upper[corner.duration] = kInfinity;
         break;
       case CornerKind::blend:
         upper[corner.entry] = incoming_limit;
@@ -239,6 +272,8 @@ void BlendNlp::constraint_bounds(std::span<double> lower, std::span<double> uppe
     if (i + 1 == static_cast<int>(segments_.size())) break;
     const Corner& corner = corners_[i];
     if (corner.kind == CornerKind::pass) lower[corner.first_row] = upper[corner.first_row] = 0.0;
+    if (corner.kind == CornerKind::short_blend)
+      lower[corner.first_row] = upper[corner.first_row] = lower[corner.first_row + 1] = upper[corner.first_row + 1] = 0.0;
     if (corner.kind == CornerKind::blend) {
       int r = corner.first_row;
       for (std::size_t n = 0; n < corner.acceleration_forms.size(); ++n) {
@@ -284,6 +319,10 @@ void BlendNlp::constraints(std::span<const double> x, std::span<double> values) 
     const Corner& corner = corners_[i];
     const double e = x[corner.entry], o = x[corner.exit], b = x[corner.duration];
     if (corner.kind == CornerKind::pass) values[corner.first_row] = o - e;
+    if (corner.kind == CornerKind::short_blend) {
+      values[corner.first_row] = o - e;                                  // one speed through the corner
+      values[corner.first_row + 1] = corner.speed_per_duration * b - e;  // its shortest blend, b = e / R
+    }
     if (corner.kind == CornerKind::blend) {
       int r = corner.first_row;
       for (const BlendAccelerationForm& form : corner.acceleration_forms) values[r++] = form.alpha * e + form.beta * o - b;
@@ -312,9 +351,13 @@ void BlendNlp::visit_jacobian(std::span<const double> x, Emit&& emit) const {
     if (s.exit_speed.index >= 0) emit(row + 2, s.exit_speed.index, -1.0);
     if (i + 1 == static_cast<int>(segments_.size())) break;
     const Corner& corner = corners_[i];
-    if (corner.kind == CornerKind::pass) {
+    if (corner.kind == CornerKind::pass || corner.kind == CornerKind::short_blend) {
       emit(corner.first_row, corner.entry, -1.0);
       emit(corner.first_row, corner.exit, 1.0);
+    }
+    if (corner.kind == CornerKind::short_blend) {
+      emit(corner.first_row + 1, corner.entry, -1.0);
+      emit(corner.first_row + 1, corner.duration, corner.speed_per_duration);
     }
     if (corner.kind == CornerKind::blend) {
       int r = corner.first_row;
@@ -397,7 +440,10 @@ std::vector<double> BlendNlp::variables_from_plan(const BlendedPlan& plan) const
     x[corner.entry] = blend.entry_speed / speed_unit_;
     x[corner.exit] = blend.exit_speed / speed_unit_;
     if (corner.kind == CornerKind::pass) x[corner.entry] = x[corner.exit] = std::min(x[corner.entry], x[corner.exit]);
-    else x[corner.duration] = blend.duration / time_unit_;
+    else if (corner.kind == CornerKind::short_blend) {
+      x[corner.entry] = x[corner.exit] = std::min({x[corner.entry], x[corner.exit], corner_speed_limit(k)});
+      x[corner.duration] = x[corner.entry] / corner.speed_per_duration;
+    } else x[corner.duration] = blend.duration / time_unit_;
   }
   if (start_.speed >= 0) x[start_.speed] = plan.start.speed / speed_unit_;
   if (end_.speed >= 0) x[end_.speed] = plan.end.speed / speed_unit_;
@@ -419,6 +465,10 @@ std::vector<double> BlendNlp::cold_start() const {
     const Corner& corner = corners_[k];
     const double incoming_limit = segments_[k].speed_limit, outgoing_limit = segments_[k + 1].speed_limit;
     if (corner.kind == CornerKind::pass) x[corner.entry] = x[corner.exit] = std::min(incoming_limit, outgoing_limit) / 2.0;
+    if (corner.kind == CornerKind::short_blend) {
+      x[corner.entry] = x[corner.exit] = corner_speed_limit(k) / 2.0;
+      x[corner.duration] = x[corner.entry] / corner.speed_per_duration;
+    }
     if (corner.kind == CornerKind::blend) {
       x[corner.entry] = incoming_limit / 2.0;
       x[corner.exit] = outgoing_limit / 2.0;
@@ -457,9 +507,13 @@ BlendedPlan BlendNlp::plan_from_variables(std::span<const double> x, double shri
     double entry = 0.0, exit = 0.0, duration = 0.0;
     if (corner.kind == CornerKind::pass) {
       entry = exit = std::clamp(shrink * (x[corner.entry] + x[corner.exit]) / 2.0, 0.0, std::min(incoming_limit, outgoing_limit));
-    } else if (corner.kind == CornerKind::blend) {
-      entry = std::clamp(shrink * x[corner.entry], 0.0, incoming_limit);
-      exit = std::clamp(shrink * x[corner.exit], 0.0, outgoing_limit);
+    } else if (corner.kind == CornerKind::blend || corner.kind == CornerKind::short_blend) {
+      if (corner.kind == CornerKind::short_blend) {
+        entry = exit = std::clamp(shrink * (x[corner.entry] + x[corner.exit]) / 2.0, 0.0, corner_speed_limit(k));
+      } else {
+        entry = std::clamp(shrink * x[corner.entry], 0.0, incoming_limit);
+        exit = std::clamp(shrink * x[corner.exit], 0.0, outgoing_limit);
+      }
       duration = std::max(x[corner.duration], blend_minimum_duration(corner, entry, exit));
       if (entry == 0.0 && exit == 0.0) duration = 0.0;
       const double deviation_ratio = corner.deviation_scale * (entry * entry + exit * exit - 2.0 * entry * exit * corner.cos_angle) *
@@ -503,18 +557,13 @@ std::string BlendNlp::repaired_plan(std::span<const double> x, BlendedPlan& plan
 
 std::vector<double> BlendNlp::variable_scales() const {
   std::vector<double> scales(variable_count_, 1.0);
-  const double tolerance = problem_.tolerance / length_unit_;
   for (const Corner& corner : corners_) {
-    if (corner.kind != CornerKind::blend) continue;
-    const Eigen::VectorXd turn = corner.outgoing - corner.incoming;
-    double ratio = kInfinity;  // R: acceleration per unit speed change of the slowest-turning joint
-    for (int j : corner.moving_joints)
-      if (turn(j) != 0.0) ratio = std::min(ratio, acceleration_limits_(j) / std::abs(turn(j)));
+    if (corner.kind != CornerKind::blend && corner.kind != CornerKind::short_blend) continue;
+    const double ratio = corner.speed_per_duration;  // R: acceleration per unit speed change of the slowest-turning joint
     if (!std::isfinite(ratio)) continue;
-    const double turn_length = turn.norm();
     // e = x = speed (at most about the speed unit), and the shortest blend for it, b = speed / R, which is
     // short at a near-collinear corner (R large) whatever the tolerance.
-    const double speed = std::clamp(std::sqrt(8.0 * tolerance * ratio / turn_length), kSmallestVariableScale, 1.0);
+    const double speed = std::clamp(corner.speed_cap, kSmallestVariableScale, 1.0);
     const double duration = std::clamp(speed / ratio, kSmallestVariableScale, 1.0);
     if (!(speed < kLargestSmallScale) && !(duration < kLargestSmallScale)) continue;
     scales[corner.entry] = scales[corner.exit] = speed;

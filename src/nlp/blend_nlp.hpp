@@ -27,6 +27,11 @@ enum class CornerKind {
   stop,   ///< real corner with tolerance 0: entry = exit = duration = 0
   pass,   ///< collinear, same direction: passed at speed (entry = exit, duration 0)
   blend,  ///< real corner with tolerance > 0: parabolic blend, speeds and duration free
+  /// A blend corner whose blend is naturally far shorter than the time unit (a near-collinear turn or a tiny
+  /// tolerance): passed at one speed v (entry = exit), at most the tolerance's cap sqrt(8 tol R / |turn|), by
+  /// the shortest blend for it, duration v / R (R = min_j amax_j / |turn_j|). Two linear rows instead of the
+  /// blend's acceleration and deviation rows, whose terms cancel there (docs/blend-opt.md).
+  short_blend,
 };
 
 /// The member of the family that stops at every interior waypoint (`trapezoid-stop` along the lines): each
@@ -38,8 +43,10 @@ BlendedPlan stop_at_every_corner_plan(const Problem& problem);
 class BlendNlp final : public SparseNlp {
  public:
   /// Formulation for `problem` (defaults filled in, no repeated waypoints) on the lines of `reference`;
-  /// the reference's boundary blend durations stay fixed. Throws std::invalid_argument on size mismatch.
-  BlendNlp(const Problem& problem, const BlendedPlan& reference);
+  /// the reference's boundary blend durations stay fixed. A blend corner whose shortest blend at its fastest
+  /// speed lasts less than `short_blend_duration` (in time_unit(); 0: none) is a CornerKind::short_blend.
+  /// Throws std::invalid_argument on size mismatch.
+  BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration = 0.0);
 
   int variable_count() const override { return variable_count_; }
   int constraint_count() const override { return constraint_count_; }
@@ -47,6 +54,7 @@ class BlendNlp final : public SparseNlp {
   double speed_unit() const { return speed_unit_; }
   double time_unit() const { return time_unit_; }
   CornerKind corner_kind(int waypoint) const { return corners_[waypoint - 1].kind; }
+  int short_blend_count() const;
 
   /// Bounds of the variables and of the constraint values (infinite where unbounded).
   void variable_bounds(std::span<double> lower, std::span<double> upper) const override;
@@ -107,6 +115,8 @@ class BlendNlp final : public SparseNlp {
     Eigen::VectorXd incoming, outgoing;  // unit directions of segments k-1 and k
     double cos_angle = 1.0;
     double deviation_scale = 0.0;        // 1 / (8 tol)^2, scaled
+    double speed_per_duration = 0.0;     // R = min_j amax_j / |turn_j|, scaled (blend and short_blend)
+    double speed_cap = 0.0;              // sqrt(8 tol R / |turn|): the fastest e = x that the tolerance allows
     std::vector<int> moving_joints;      // joints with a nonzero direction component on either line
     std::vector<BlendAccelerationForm> acceleration_forms;  // the binding rows alpha e + beta x <= b
     int first_row = -1;
@@ -124,6 +134,7 @@ class BlendNlp final : public SparseNlp {
     return term.index >= 0 ? x[term.index] : term.constant;
   }
   double blend_minimum_duration(const Corner& corner, double entry, double exit) const;
+  double corner_speed_limit(int corner) const;  // upper bound of the corner's speeds (short_blend: one speed)
   double boundary_speed_lower(const Boundary& boundary, double speed_limit) const;
   double boundary_speed_upper(const Boundary& boundary, double speed_limit) const;
   template <class Emit>
