@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -167,8 +168,9 @@ TEST(BlendNlp, CornerKindsFollowTheGeometryAndTheTolerance) {
 }
 
 // A path along a random line whose interior waypoints are moved off it by 1e-9 to 1e-5 rad, with a tolerance
-// of 1e-10 to 1e-7 rad: blend corners whose shortest blends last far less than the time unit.
-Problem near_collinear_problem(std::mt19937_64& rng) {
+// of 1e-10 to 1e-7 rad: blend corners whose shortest blends last far less than the time unit. With
+// `near_repeated`, one interior segment in three is 1e-9 to 1e-6 rad long: segments that only coast.
+Problem near_collinear_problem(std::mt19937_64& rng, bool near_repeated = false) {
   std::uniform_int_distribution<int> joint_count(2, 7), waypoint_count(3, 10);
   std::uniform_real_distribution<double> unit(0.0, 1.0), coordinate(-1.0, 1.0), limit(0.5, 5.0);
   const int joints = joint_count(rng), waypoints = waypoint_count(rng);
@@ -177,14 +179,22 @@ Problem near_collinear_problem(std::mt19937_64& rng) {
     start(j) = coordinate(rng);
     direction(j) = coordinate(rng);
   }
+  // Steps along the line first; with near_repeated one interior segment in three is tiny, and the waypoints at its
+  // ends stay on the line (a move off it larger than the segment would make its direction random).
+  std::vector<double> steps(waypoints - 1);
+  std::vector<bool> tiny(waypoints - 1, false);
+  for (int i = 0; i + 1 < waypoints; ++i) {
+    tiny[i] = near_repeated && i > 0 && i + 2 < waypoints && unit(rng) < 1.0 / 3.0;
+    steps[i] = tiny[i] ? std::pow(10.0, -9.0 + 3.0 * unit(rng)) : 0.05 + unit(rng);
+  }
   Problem problem;
   problem.waypoints.resize(joints, waypoints);
   double along = 0.0;
   for (int i = 0; i < waypoints; ++i) {
     problem.waypoints.col(i) = start + along * direction;
-    if (i > 0 && i + 1 < waypoints)
+    if (i > 0 && i + 1 < waypoints && !tiny[i - 1] && !tiny[i])
       for (int j = 0; j < joints; ++j) problem.waypoints(j, i) += std::pow(10.0, -9.0 + 4.0 * unit(rng)) * coordinate(rng);
-    along += 0.05 + unit(rng);
+    if (i + 1 < waypoints) along += steps[i];
   }
   problem.limits.velocity.resize(joints);
   problem.limits.acceleration.resize(joints);
@@ -216,17 +226,31 @@ TEST(BlendNlp, ShortBlendCornersAreOnlyThoseWithVeryShortBlends) {
 // orders of magnitude below the others, and finite differences at unscaled random points drown in rounding).
 TEST(BlendNlp, ShortBlendDerivativesMatchFiniteDifferencesAndItsStopPlanIsFeasible) {
   std::mt19937_64 rng(20261220);
-  int short_blends = 0;
-  for (int trial = 0; trial < 30; ++trial) {
-    const Problem problem = near_collinear_problem(rng);
+  int short_blends = 0, coasting_segments = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Problem problem = near_collinear_problem(rng, trial % 2 == 1);
     const BlendedPlan reference = stop_at_every_corner_plan(problem);
     auto formulation = std::make_unique<BlendNlp>(problem, reference, 1e-3);
     const BlendNlp& nlp = *formulation;
     short_blends += short_blend_corners(nlp, problem.waypoint_count());
+    EXPECT_EQ(nlp.short_blend_count(), short_blend_corners(nlp, problem.waypoint_count()));
+    coasting_segments += nlp.coasting_segment_count();
     std::vector<double> scales = nlp.variable_scales();
     const VariableScaledNlp scaled(std::move(formulation), std::move(scales));
-    expect_derivatives_match_finite_differences(scaled, random_point(scaled, rng), rng, "trial " + std::to_string(trial));
-    // The stop plan is a member: its variables satisfy every row, and its repaired plan keeps its duration.
+    // Near-repeated paths: near the stop plan (a random point's blend durations of order 1 beside segments of
+    // 1e-9 rad make the length rows 1e9 times too large for finite differences).
+    std::vector<double> point = random_point(scaled, rng);
+    if (trial % 2 == 1) {
+      std::vector<double> lower(point.size()), upper(point.size());
+      scaled.variable_bounds(lower, upper);
+      const std::vector<double> stop = scaled.scaled(nlp.variables_from_plan(reference));
+      std::uniform_real_distribution<double> nudge(0.0, 1e-3);
+      for (std::size_t v = 0; v < point.size(); ++v) point[v] = std::clamp(stop[v] + nudge(rng), lower[v], upper[v]);
+    }
+    expect_derivatives_match_finite_differences(scaled, point, rng, "trial " + std::to_string(trial));
+    // The stop plan is a member, unless a segment coasts (it cannot coast at rest): its variables satisfy every
+    // row, and its repaired plan keeps its duration.
+    if (nlp.coasting_segment_count() > 0) continue;
     const std::vector<double> x = nlp.variables_from_plan(reference);
     std::vector<double> g_lower(nlp.constraint_count()), g_upper(nlp.constraint_count());
     nlp.constraint_bounds(g_lower, g_upper);
@@ -240,6 +264,7 @@ TEST(BlendNlp, ShortBlendDerivativesMatchFiniteDifferencesAndItsStopPlanIsFeasib
     EXPECT_NEAR(plan_duration(problem, repaired), plan_duration(problem, reference), 1e-9 * plan_duration(problem, reference));
   }
   EXPECT_GT(short_blends, 60) << "the near-collinear corners must be short blends";
+  EXPECT_GT(coasting_segments, 10) << "the near-repeated segments must coast";
 }
 
 // The largest of the forms at (entry, exit), and 0 (the duration's own bound).

@@ -167,5 +167,17 @@ TEST(BlendOpt, ConvergesOnSoakProblemsWithManyNearCollinearCornersAtTinyToleranc
   }
 }
 
+// Soak problems of seed 7 with near-repeated waypoints (1e-15 to 1e-6 rad apart; problem 7: one joint, tolerance 0)
+// on which Ipopt ended in Search_Direction_Becomes_Too_Small with the full length rows of the tiny segments and
+// blend-opt fell back. With those segments coasting in the first run, both converge (docs/blend-opt.md).
+TEST(BlendOpt, ConvergesOnSoakProblemsWithNearRepeatedWaypoints) {
+  const std::vector<std::pair<std::int64_t, double>> fallbacks_before = {{7, 10.039991300004814}, {587, 2.69708299}};
+  for (const auto& [index, fallback_duration] : fallbacks_before) {
+    const SolveResult result = solve(soak::draw_soak_problem(7, index).problem, "blend-opt");
+    EXPECT_EQ(result.termination, Termination::success) << index << ": " << result.status;
+    EXPECT_LE(result.trajectory.duration(), fallback_duration * (1.0 + 1e-8)) << index;
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

@@ -136,14 +136,14 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   };
 
   bool rescaled = false;   // whether the last attempt's solver saw rescaled variables
-  int short_blends = 0;    // the last attempt's CornerKind::short_blend corners
+  int short_blends = 0;    // the last attempt's CornerKind::short_blend corners and coasting segments
   // One solver run from `start`, a checked family member; `answer` receives the plan of its last checked point.
   auto attempt = [&](const CheckedPlan& start, bool rescale, double short_blend_duration, const SolveOptions& run_options,
                      std::optional<CheckedPlan>* answer = nullptr) {
     return run_nlp_method(start.checked, [&] {
       auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration);
       const BlendNlp& formulation = *blend;
-      short_blends = formulation.short_blend_count();
+      short_blends = formulation.short_blend_count() + formulation.coasting_segment_count();
       NlpMethodParts parts;
       parts.warm_variables = formulation.variables_from_plan(start.plan);
       parts.cold_variables = formulation.cold_start();

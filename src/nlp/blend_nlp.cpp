@@ -140,6 +140,8 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double 
       segment.exit_share = Term{corners_[i].duration, 0.0};
     }
     segment.length = base_length / length_unit_;
+    segment.coasts_only = i > 0 && i + 1 < segment_count && corners_[i - 1].kind != CornerKind::stop &&
+                          corners_[i].kind != CornerKind::stop && segment.length < segment.speed_limit * short_blend_duration;
   }
 
   // Constraint rows in path order.
@@ -179,6 +181,10 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double 
 int BlendNlp::short_blend_count() const {
   return static_cast<int>(std::count_if(corners_.begin(), corners_.end(),
                                         [](const Corner& corner) { return corner.kind == CornerKind::short_blend; }));
+}
+
+int BlendNlp::coasting_segment_count() const {
+  return static_cast<int>(std::count_if(segments_.begin(), segments_.end(), [](const Segment& s) { return s.coasts_only; }));
 }
 
 double BlendNlp::corner_speed_limit(int k) const {
@@ -268,7 +274,7 @@ void BlendNlp::constraint_bounds(std::span<double> lower, std::span<double> uppe
     const int row = segments_[i].length_row;
     lower[row] = upper[row] = 1.0;
     lower[row + 1] = lower[row + 2] = 0.0;
-    upper[row + 1] = upper[row + 2] = kInfinity;
+    upper[row + 1] = upper[row + 2] = segments_[i].coasts_only ? 0.0 : kInfinity;
     if (i + 1 == static_cast<int>(segments_.size())) break;
     const Corner& corner = corners_[i];
     if (corner.kind == CornerKind::pass) lower[corner.first_row] = upper[corner.first_row] = 0.0;
@@ -309,9 +315,9 @@ void BlendNlp::constraints(std::span<const double> x, std::span<double> values) 
   for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
     const Segment& s = segments_[i];
     const double peak = x[s.peak], entry = value(s.entry_speed, x), exit = value(s.exit_speed, x);
-    // §3 eq. 27 (ramps) + coast + the blends' shares of the line = the line's length.
-    const double covered = (2.0 * peak * peak - entry * entry - exit * exit) / (2.0 * s.acceleration_limit) +
-                           peak * x[s.coast] + entry * value(s.entry_share, x) / 2.0 + exit * value(s.exit_share, x) / 2.0;
+    // §3 eq. 27 (ramps, none when the segment only coasts) + coast + the blends' shares of the line = its length.
+    const double ramps = s.coasts_only ? 0.0 : (2.0 * peak * peak - entry * entry - exit * exit) / (2.0 * s.acceleration_limit);
+    const double covered = ramps + peak * x[s.coast] + entry * value(s.entry_share, x) / 2.0 + exit * value(s.exit_share, x) / 2.0;
     values[s.length_row] = covered / s.length;
     values[s.length_row + 1] = peak - entry;
     values[s.length_row + 2] = peak - exit;
@@ -338,12 +344,13 @@ void BlendNlp::visit_jacobian(std::span<const double> x, Emit&& emit) const {
     const Segment& s = segments_[i];
     const double weight = 1.0 / s.length, a = s.acceleration_limit;
     const double peak = x[s.peak], entry = value(s.entry_speed, x), exit = value(s.exit_speed, x);
+    const double ramps = s.coasts_only ? 0.0 : 1.0;  // the ramp term's factor
     const int row = s.length_row;
-    emit(row, s.peak, weight * (2.0 * peak / a + x[s.coast]));
+    emit(row, s.peak, weight * (ramps * 2.0 * peak / a + x[s.coast]));
     emit(row, s.coast, weight * peak);
-    if (s.entry_speed.index >= 0) emit(row, s.entry_speed.index, weight * (-entry / a + value(s.entry_share, x) / 2.0));
+    if (s.entry_speed.index >= 0) emit(row, s.entry_speed.index, weight * (-ramps * entry / a + value(s.entry_share, x) / 2.0));
     if (s.entry_share.index >= 0) emit(row, s.entry_share.index, weight * entry / 2.0);
-    if (s.exit_speed.index >= 0) emit(row, s.exit_speed.index, weight * (-exit / a + value(s.exit_share, x) / 2.0));
+    if (s.exit_speed.index >= 0) emit(row, s.exit_speed.index, weight * (-ramps * exit / a + value(s.exit_share, x) / 2.0));
     if (s.exit_share.index >= 0) emit(row, s.exit_share.index, weight * exit / 2.0);
     emit(row + 1, s.peak, 1.0);
     if (s.entry_speed.index >= 0) emit(row + 1, s.entry_speed.index, -1.0);
@@ -383,14 +390,15 @@ void BlendNlp::visit_hessian(std::span<const double> x, double, std::span<const 
   for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
     const Segment& s = segments_[i];
     const double factor = multipliers[s.length_row] / s.length, a = s.acceleration_limit;
-    emit(s.peak, s.peak, factor * 2.0 / a);
+    const double ramps = s.coasts_only ? 0.0 : 1.0;  // the ramp term's factor
+    emit(s.peak, s.peak, ramps * factor * 2.0 / a);
     emit(s.coast, s.peak, factor);
     if (s.entry_speed.index >= 0) {
-      emit(s.entry_speed.index, s.entry_speed.index, -factor / a);
+      emit(s.entry_speed.index, s.entry_speed.index, -ramps * factor / a);
       if (s.entry_share.index >= 0) emit(s.entry_share.index, s.entry_speed.index, factor / 2.0);
     }
     if (s.exit_speed.index >= 0) {
-      emit(s.exit_speed.index, s.exit_speed.index, -factor / a);
+      emit(s.exit_speed.index, s.exit_speed.index, -ramps * factor / a);
       if (s.exit_share.index >= 0) emit(s.exit_share.index, s.exit_speed.index, factor / 2.0);
     }
     if (i + 1 == static_cast<int>(segments_.size())) break;
@@ -449,9 +457,9 @@ std::vector<double> BlendNlp::variables_from_plan(const BlendedPlan& plan) const
   if (end_.speed >= 0) x[end_.speed] = plan.end.speed / speed_unit_;
   for (int i = 0; i < static_cast<int>(segments_.size()); ++i) {
     const Segment& s = segments_[i];
-    const double peak = plan.segments[i].peak_speed / speed_unit_;
     const double entry = value(s.entry_speed, x), exit = value(s.exit_speed, x);
-    const double ramps = (2.0 * peak * peak - entry * entry - exit * exit) / (2.0 * s.acceleration_limit);
+    const double peak = s.coasts_only ? (entry + exit) / 2.0 : plan.segments[i].peak_speed / speed_unit_;
+    const double ramps = s.coasts_only ? 0.0 : (2.0 * peak * peak - entry * entry - exit * exit) / (2.0 * s.acceleration_limit);
     const double remaining = s.length - entry * value(s.entry_share, x) / 2.0 - exit * value(s.exit_share, x) / 2.0;
     x[s.peak] = peak;
     x[s.coast] = peak > 0.0 ? std::max(0.0, (remaining - ramps) / peak) : 0.0;
@@ -569,6 +577,9 @@ std::vector<double> BlendNlp::variable_scales() const {
     scales[corner.entry] = scales[corner.exit] = speed;
     scales[corner.duration] = duration;
   }
+  // A coasting segment lasts about its length over its speed.
+  for (const Segment& s : segments_)
+    if (s.coasts_only) scales[s.coast] = std::clamp(s.length / s.speed_limit, kSmallestVariableScale, 1.0);
   return scales;
 }
 

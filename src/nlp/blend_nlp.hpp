@@ -44,8 +44,10 @@ class BlendNlp final : public SparseNlp {
  public:
   /// Formulation for `problem` (defaults filled in, no repeated waypoints) on the lines of `reference`;
   /// the reference's boundary blend durations stay fixed. A blend corner whose shortest blend at its fastest
-  /// speed lasts less than `short_blend_duration` (in time_unit(); 0: none) is a CornerKind::short_blend.
-  /// Throws std::invalid_argument on size mismatch.
+  /// speed lasts less than `short_blend_duration` (in time_unit(); 0: none) is a CornerKind::short_blend, and an
+  /// interior segment between two corners that do not stop, shorter than its speed limit times that duration,
+  /// coasts: entry = peak = exit, no ramps (its length row would otherwise be a difference of nearly equal
+  /// terms divided by its length). Throws std::invalid_argument on size mismatch.
   BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration = 0.0);
 
   int variable_count() const override { return variable_count_; }
@@ -55,6 +57,7 @@ class BlendNlp final : public SparseNlp {
   double time_unit() const { return time_unit_; }
   CornerKind corner_kind(int waypoint) const { return corners_[waypoint - 1].kind; }
   int short_blend_count() const;
+  int coasting_segment_count() const;
 
   /// Bounds of the variables and of the constraint values (infinite where unbounded).
   void variable_bounds(std::span<double> lower, std::span<double> upper) const override;
@@ -107,6 +110,7 @@ class BlendNlp final : public SparseNlp {
     Term entry_share, exit_share;        // durations whose blends take speed*duration/2 of the line
     double length = 0.0;                 // scaled length of the line with zero boundary speeds
     double speed_limit = 0.0, acceleration_limit = 0.0;
+    bool coasts_only = false;            // a short segment: entry = peak = exit (rows 2 and 3 equalities)
     int length_row = -1;
   };
   struct Corner {
