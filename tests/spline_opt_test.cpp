@@ -148,19 +148,25 @@ TEST(SplineNlp, AKnotSplinesVariablesMeetTheEqualities) {
   for (std::size_t i = 0; i < durations.size(); ++i) EXPECT_NEAR(durations[i], spline->durations[i], kExact);
 }
 
+// The family member on `layout` with random piece durations (0.2-2 s each) and the ends a jerk limit asks for (zero
+// end accelerations with one, free without).
+std::optional<KnotSpline> random_knot_spline(const Problem& problem, const KnotLayout& layout, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> seconds(0.2, 2.0);
+  std::vector<double> durations;
+  for (int i = 0; i < layout.piece_count(); ++i) durations.push_back(seconds(rng));
+  return detail::solve_knot_spline(
+      problem, layout, durations,
+      problem.limits.has_jerk() ? KnotSplineEnds::zero_acceleration : KnotSplineEnds::free_acceleration);
+}
+
 // The extra knots' positions of a spline's variables are the spline's, on layouts with one and with several extra
 // knots in a row, with free and with zero end accelerations.
 TEST(SplineNlp, ExtraKnotPositionsAreTheSplines) {
   std::mt19937_64 rng(96);
-  std::uniform_real_distribution<double> seconds(0.2, 2.0);
   for (int trial = 0; trial < 12; ++trial) {
     const Problem problem = small_random_problem(rng);
     const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
-    std::vector<double> durations;
-    for (int i = 0; i < layout.piece_count(); ++i) durations.push_back(seconds(rng));
-    const std::optional<KnotSpline> spline = detail::solve_knot_spline(
-        problem, layout, durations,
-        problem.limits.has_jerk() ? KnotSplineEnds::zero_acceleration : KnotSplineEnds::free_acceleration);
+    const std::optional<KnotSpline> spline = random_knot_spline(problem, layout, rng);
     ASSERT_TRUE(spline);
     const SplineNlp nlp(problem, layout, 0.8, 1e-3);
     const Eigen::MatrixXd positions = nlp.extra_knot_positions(nlp.variables_from_spline(*spline));
@@ -203,7 +209,7 @@ bool within_the_inequalities(const SplineNlp& nlp, const std::vector<double>& x)
 // inner peak by up to |da| h / 32) never accept a spline above the limit but reject some below it.
 TEST(SplineNlp, SpeedRowsAreExactlyTheVelocityLimit) {
   std::mt19937_64 rng(95);
-  std::uniform_real_distribution<double> seconds(0.2, 2.0), nearness(-1e-4, 1e-4);
+  std::uniform_real_distribution<double> nearness(-1e-4, 1e-4);
   const double bound = 1.0 - SplineNlp::kLimitMargin;
   int inner_peaks_accepted = 0, trials = 0, rejected_by_the_conservative_rows = 0;
   for (int trial = 0; trial < 300; ++trial) {
@@ -214,11 +220,7 @@ TEST(SplineNlp, SpeedRowsAreExactlyTheVelocityLimit) {
     problem.limits.acceleration.setConstant(1e7);
     if (trial % 2 == 1) problem.limits.jerk = Eigen::VectorXd::Constant(1, 1e9);
     const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
-    std::vector<double> durations;
-    for (int i = 0; i < layout.piece_count(); ++i) durations.push_back(seconds(rng));
-    const std::optional<KnotSpline> spline = detail::solve_knot_spline(
-        problem, layout, durations,
-        problem.limits.has_jerk() ? KnotSplineEnds::zero_acceleration : KnotSplineEnds::free_acceleration);
+    const std::optional<KnotSpline> spline = random_knot_spline(problem, layout, rng);
     ASSERT_TRUE(spline);
     const Trajectory trajectory = detail::knot_spline_trajectory(*spline, layout);
     problem.limits.velocity.setConstant(1.0);
