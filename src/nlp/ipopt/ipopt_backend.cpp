@@ -235,10 +235,6 @@ void set_fixed_options(Ipopt::OptionsList& list) {
   list.SetIntegerValue("mumps_permuting_scaling", 0);
   list.SetIntegerValue("mumps_scaling", 0);
   list.SetIntegerValue("min_refinement_steps", 0);
-  // MUMPS' default work space (10x its estimate) is allocated and touched on every factorization, which costs
-  // more than the factorization itself (page faults: 2.4 s of system time at 10,000 waypoints); 5% over the
-  // estimate suffices (Ipopt enlarges it on MUMPS' out-of-space error).
-  list.SetIntegerValue("mumps_mem_percent", 5);
 }
 
 // Initial barrier parameter from a near-optimal start: the barrier starts about where it must end, so the
@@ -251,6 +247,13 @@ constexpr double kNearOptimalMuInit = 1e-11;
 // durations to 2e-15 in 5-7 iterations; 1e-11 took 2-4 iterations but stopped up to 1.4e-9 longer.
 constexpr double kStalledPointMuInit = 1e-9;
 constexpr double kStalledPointPush = 1e-9;
+// MUMPS' work space over its estimate [%]. Its default (1,000 %) is allocated and touched on every factorization,
+// which costs more than the factorization itself (page faults: 2.4 s of system time at 10,000 waypoints); 5 %
+// suffices from a start (Ipopt enlarges it on MUMPS' out-of-space error, factorizing again). From a stalled run's
+// point MUMPS delays more pivots: on the 1,000-waypoint walk it ran out at 5, 10 and 20 % (three factorizations
+// more); 40 % saves those, 4 % of the whole solve's instructions (callgrind).
+constexpr int kMumpsMemPercent = 5;
+constexpr int kStalledPointMumpsMemPercent = 40;
 
 
 // The linear solvers for Ipopt's KKT systems, in the order they are tried.
@@ -273,6 +276,7 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, Kkt
                                   : options.near_optimal_start ? kNearOptimalMuInit
                                                                 : 1e-6);
   list.SetStringValue("warm_start_init_point", with_multipliers ? "yes" : "no");
+  list.SetIntegerValue("mumps_mem_percent", with_multipliers ? kStalledPointMumpsMemPercent : kMumpsMemPercent);
   for (const char* push : {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
                            "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
     list.SetNumericValue(push, with_multipliers ? kStalledPointPush : 1e-3);  // else Ipopt's defaults
