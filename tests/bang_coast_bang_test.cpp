@@ -174,7 +174,8 @@ BangCoastBangInput random_input(std::mt19937_64& rng, StateFamily family) {
   return input;
 }
 
-int random_case_count() { return std::getenv("TOPTRAJ_LONG_TESTS") != nullptr ? 60000 : 3000; }
+// Under a sanitizer the first tenth (every state family still in turn).
+int random_case_count() { return (std::getenv("TOPTRAJ_LONG_TESTS") != nullptr ? 60000 : 3000) / testing::kSanitizerStride; }
 
 // --- Known solutions -------------------------------------------------------------------------------------
 

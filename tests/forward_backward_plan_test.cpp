@@ -38,7 +38,7 @@ TEST(ForwardBackwardPlan, RandomProblemsGiveConsistentCheckedPlans) {
   testing::RandomProblemOptions options;
   options.boundary_velocity_share = 0.5;
   options.collinear_share = 0.2;
-  const int count = long_tests() ? 20000 : 1500;
+  const int count = (long_tests() ? 20000 : 1500) / testing::kSanitizerStride;  // the first tenth under a sanitizer
   for (int n = 0; n < count; ++n) {
     const Problem problem = testing::random_problem(rng, options);
     const ParabolicBlendSolution solution = parabolic_blend(problem, SegmentSpeeds::forward_backward);

@@ -9,7 +9,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -18,6 +20,7 @@
 #include "methods/memory_estimate.hpp"
 #include "test_support.hpp"
 #include "toptraj/problem_file.hpp"
+#include "toptraj/result_json.hpp"
 #include "toptraj/solve.hpp"
 
 extern char** environ;
@@ -103,6 +106,50 @@ TEST(MemoryLimit, EstimateGrowsWithSizeAndEveryMethodHasItsOwnFigures) {
   EXPECT_GT(detail::available_memory_bytes(), 0.0);
 }
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+// Under a sanitizer the resident size also holds the sanitizer's shadow memory and quarantine, which the estimate
+// does not describe: there the peak is the heap's (what the program asked for), counted through the sanitizer's
+// allocation hooks while this process does what `toptraj solve` does (load the file, solve, write the JSON line).
+extern "C" {
+int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                              void (*free_hook)(const volatile void*));
+std::size_t __sanitizer_get_allocated_size(const volatile void* pointer);
+std::size_t __sanitizer_get_current_allocated_bytes();
+}
+
+std::atomic<bool> counting{false};
+std::atomic<std::int64_t> heap_bytes{0}, heap_peak{0};  // since counting began
+
+void count_malloc(const volatile void*, std::size_t size) {
+  if (!counting) return;
+  const std::int64_t now = heap_bytes += static_cast<std::int64_t>(size);
+  for (std::int64_t peak = heap_peak; now > peak && !heap_peak.compare_exchange_weak(peak, now);) {
+  }
+}
+
+void count_free(const volatile void* pointer) {
+  if (counting) heap_bytes -= static_cast<std::int64_t>(__sanitizer_get_allocated_size(pointer));
+}
+
+double command_peak_bytes(const fs::path& file, const std::string& method) {
+  static const bool hooked = __sanitizer_install_malloc_and_free_hooks(count_malloc, count_free) != 0;
+  if (!hooked) return std::nan("");
+  const double before = static_cast<double>(__sanitizer_get_current_allocated_bytes());
+  heap_bytes = 0;
+  heap_peak = 0;
+  counting = true;
+  {
+    const ProblemFile loaded = load_problem_file(file);
+    SolveOptions options;
+    options.max_solve_time = 20.0;
+    const std::string line = result_to_json(loaded.problem, solve(loaded.problem, method, options));
+  }
+  counting = false;
+  // Everything is freed again: a count that stays near its peak would mean the frees were not seen.
+  if (heap_bytes > heap_peak / 2) return std::nan("");
+  return before + static_cast<double>(heap_peak);
+}
+#else
 // Peak resident size [bytes] of `toptraj solve FILE --method NAME` in a process of its own.
 double command_peak_bytes(const fs::path& file, const std::string& method) {
   std::vector<std::string> arguments = {TOPTRAJ_CLI_PATH, "solve", file.string(), "--method", method, "--max-time", "20"};
@@ -121,15 +168,9 @@ double command_peak_bytes(const fs::path& file, const std::string& method) {
   if (wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) > 1) return std::nan("");
   return static_cast<double>(usage.ru_maxrss) * 1024.0;
 }
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;  // the sanitizers' shadow memory and quarantine are not in the estimate
-#else
-constexpr bool kSanitized = false;
 #endif
 
 TEST(MemoryLimit, EstimateBoundsTheMeasuredPeakOfTheCommand) {
-  if (kSanitized) GTEST_SKIP() << "peak sizes under a sanitizer are not what the estimate describes";
   // The default suite measures the closed-form methods on 10^4 waypoints; the long run every method on 10^5.
   const int waypoints = long_tests() ? 100'000 : 10'000;
   const fs::path file = fs::temp_directory_path() / ("toptraj-memory-" + std::to_string(::getpid()) + ".json");
@@ -139,7 +180,7 @@ TEST(MemoryLimit, EstimateBoundsTheMeasuredPeakOfTheCommand) {
     if (!long_tests() && name.ends_with("-opt")) continue;
     SCOPED_TRACE(name);
     const double peak = command_peak_bytes(file, name);
-    ASSERT_TRUE(std::isfinite(peak)) << "the command did not run";
+    ASSERT_TRUE(std::isfinite(peak)) << "the command did not run, or its peak could not be measured";
     EXPECT_LE(peak, detail::estimated_memory_bytes(name, 7, waypoints)) << "measured peak " << peak / 1048576.0 << " MB";
   }
   fs::remove(file);

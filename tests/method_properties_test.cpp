@@ -191,7 +191,7 @@ class MethodProperties : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MethodProperties, RandomProblemsGiveValidTrajectories) {
   const std::string& method = GetParam();
-  const int problems = problem_count(method);
+  const int problems = problem_count(method) / testing::kSanitizerStride;  // the first tenth under a sanitizer
   const testing::RandomProblemOptions options = property_problem_options();
   int usable = 0, allowed_failures = 0, fallbacks = 0, reported = 0;
   for (int seed = 0; seed < problems; ++seed) {

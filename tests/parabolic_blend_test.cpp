@@ -345,7 +345,7 @@ testing::RandomProblemOptions random_law_options() {
 TEST(ParabolicBlend, RandomProblemsThroughSolve) {
   std::mt19937_64 rng(77);
   const testing::RandomProblemOptions options = random_law_options();
-  const int count = long_tests() ? 20000 : 1500;
+  const int count = (long_tests() ? 20000 : 1500) / testing::kSanitizerStride;  // the first tenth under a sanitizer
   for (int n = 0; n < count; ++n) {
     const Problem problem = testing::random_problem(rng, options);
     const SolveResult result = solve(problem, "blend");
@@ -359,7 +359,7 @@ TEST(ParabolicBlend, RandomProblemsThroughSolve) {
 TEST(ParabolicBlend, RandomProblemsWithRampedSpeeds) {
   std::mt19937_64 rng(78);
   const testing::RandomProblemOptions options = random_law_options();
-  const int count = long_tests() ? 20000 : 1500;
+  const int count = (long_tests() ? 20000 : 1500) / testing::kSanitizerStride;  // the first tenth under a sanitizer
   for (int n = 0; n < count; ++n) {
     const Problem problem = testing::random_problem(rng, options);
     const ParabolicBlendSolution solution = parabolic_blend(problem, SegmentSpeeds::ramped);

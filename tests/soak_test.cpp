@@ -197,12 +197,9 @@ TEST(Soak, BlendOptRescaledFallbacksAreNoLongerThanUnscaledOnes) {
 // slower than the others) and one in 100 for each NLP method (Ipopt runs one at a time), so that it stays
 // well under a minute on 2 cores. Under a sanitizer (scripts/sanitize.sh, which .ci/run runs) every method runs
 // on one block in ten of that (1,000 problems for the closed-form methods, 50 for blend-fixed, 10 for each NLP
-// method): the instrumented build is several times slower and .ci/run must stay within 30 minutes.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr int kSanitizerStride = 10;
-#else
-constexpr int kSanitizerStride = 1;
-#endif
+// method; testing::kSanitizerStride): the instrumented build is several times slower and .ci/run must stay
+// within 30 minutes.
+using testing::kSanitizerStride;
 
 TEST(Soak, SeededSubsetHasNoViolation) {
   SoakOptions options;

@@ -120,8 +120,9 @@ inline bool long_tests() {
 }
 
 /// 10 in a build under AddressSanitizer or ThreadSanitizer (scripts/sanitize.sh, which .ci/run runs), else 1. The
-/// slowest randomized tests check one draw in this many there: the same draws as the Release suite, fewer of them,
-/// so that the instrumented suite fits in .ci/run's budget. Every test still runs and can still fail.
+/// slowest randomized tests check one draw in this many there (the first ones, or every this-many-th): the same
+/// draws as the Release suite, fewer of them, so that the instrumented suite fits in .ci/run's budget. Every test
+/// and every fixed case still runs, and every test can still fail.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 inline constexpr int kSanitizerStride = 10;
 #else
@@ -132,7 +133,8 @@ inline constexpr int kSanitizerStride = 1;
 enum class JerkLimited { excluded, included };
 
 /// Every bundled problem file with at most `max_waypoints`, named by its file; in quick runs only every tenth
-/// of the generated problems/random set (all of them with TOPTRAJ_LONG_TESTS=1).
+/// of the generated problems/random set, every kSanitizerStride-th of those under a sanitizer (all of them with
+/// TOPTRAJ_LONG_TESTS=1).
 inline std::vector<Problem> bundled_problems(int max_waypoints, JerkLimited jerk_limited = JerkLimited::excluded) {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems"))
@@ -141,7 +143,7 @@ inline std::vector<Problem> bundled_problems(int max_waypoints, JerkLimited jerk
   std::vector<Problem> problems;
   int random_index = 0;
   for (const auto& path : files) {
-    if (path.parent_path().filename() == "random" && random_index++ % 10 != 0 && !long_tests()) continue;
+    if (path.parent_path().filename() == "random" && random_index++ % (10 * kSanitizerStride) != 0 && !long_tests()) continue;
     Problem problem = load_problem_file(path).problem;
     problem.name = path.filename().string();
     if (problem.limits.has_jerk() && jerk_limited == JerkLimited::excluded) continue;

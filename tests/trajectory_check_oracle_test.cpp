@@ -293,7 +293,7 @@ RandomCase random_pieces(std::mt19937_64& rng) {
 
 TEST(TrajectoryCheckOracle, RandomPolynomialPiecesAgreeWithRefinedSampling) {
   std::mt19937_64 rng(120301);
-  const int cases = testing::long_tests() ? 3000 : 300;
+  const int cases = (testing::long_tests() ? 3000 : 300) / testing::kSanitizerStride;  // the first tenth under a sanitizer
   for (int c = 0; c < cases; ++c) {
     const RandomCase random = random_pieces(rng);
     expect_check_matches_oracle(random.trajectory, random.problem, "random pieces case " + std::to_string(c));
