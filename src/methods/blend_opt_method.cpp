@@ -135,15 +135,15 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
     return remaining;
   };
 
-  bool rescaled = false;   // whether the last attempt's solver saw rescaled variables
-  int short_blends = 0;    // the last attempt's CornerKind::short_blend corners and coasting segments
+  bool rescaled = false;    // whether the last attempt's solver saw rescaled variables
+  int restricted_parts = 0;  // the last attempt's CornerKind::short_blend corners and coasting segments
   // One solver run from `start`, a checked family member; `answer` receives the plan of its last checked point.
   auto attempt = [&](const CheckedPlan& start, bool rescale, double short_blend_duration, const SolveOptions& run_options,
                      std::optional<CheckedPlan>* answer = nullptr) {
     return run_nlp_method(start.checked, [&] {
       auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration);
       const BlendNlp& formulation = *blend;
-      short_blends = formulation.short_blend_count() + formulation.coasting_segment_count();
+      restricted_parts = formulation.short_blend_count() + formulation.coasting_segment_count();
       NlpMethodParts parts;
       parts.warm_variables = formulation.variables_from_plan(start.plan);
       parts.cold_variables = formulation.cold_start();
@@ -179,13 +179,14 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
       return parts;
     }, run_options);
   };
-  // Short blend corners first (kShortBlendStages); when that run falls back, the full formulation as well.
+  // Short blend corners and coasting segments first (kShortBlendStages); when that run falls back, the full
+  // formulation as well.
   std::optional<CheckedPlan> answer;
-  MethodOutcome first = attempt(*warm, true, kShortBlendStages[0], options, &answer);
-  if (short_blends > 0 && first.termination == Termination::success) {
-    // Refinements, each from the best answer so far, with fewer corners restricted.
+  MethodOutcome best = attempt(*warm, true, kShortBlendStages[0], options, &answer);
+  if (restricted_parts > 0 && best.termination == Termination::success) {
+    // Refinements, each from the best answer so far, with fewer corners and segments restricted.
     for (std::size_t stage = 1; stage < std::size(kShortBlendStages); ++stage) {
-      if (!answer || answer->checked.duration != first.trajectory.duration()) break;
+      if (!answer || answer->checked.duration != best.trajectory.duration()) break;
       SolveOptions refine = remaining_options();
       if (refine.max_solve_time <= 0.0) break;
       refine.max_iterations = std::min(refine.max_iterations, kRefinementIterations);
@@ -194,27 +195,27 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
       MethodOutcome next = attempt(start, true, kShortBlendStages[stage], refine, &refined);
       // Only a converged refinement replaces the answer (a shorter last iterate of one that did not converge
       // would turn a converged answer into a fallback).
-      if (next.termination != Termination::success || !(next.trajectory.duration() < first.trajectory.duration())) {
-        add_attempt_cost(first.nlp, next.nlp);
+      if (next.termination != Termination::success || !(next.trajectory.duration() < best.trajectory.duration())) {
+        add_attempt_cost(best.nlp, next.nlp);
         continue;
       }
-      add_attempt_cost(next.nlp, first.nlp);
-      first = std::move(next);
+      add_attempt_cost(next.nlp, best.nlp);
+      best = std::move(next);
       answer = std::move(refined);
     }
-    return first;
+    return best;
   }
-  if (short_blends > 0) {
+  if (restricted_parts > 0) {
     const SolveOptions rest = remaining_options();
-    if (rest.max_solve_time <= 0.0) return first;
-    first = shorter_outcome(std::move(first), attempt(*warm, true, 0.0, rest));
+    if (rest.max_solve_time <= 0.0) return best;
+    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest));
   }
-  if (first.termination != Termination::fallback || !rescaled) return first;
+  if (best.termination != Termination::fallback || !rescaled) return best;
   // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
   // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
   const SolveOptions rest = remaining_options();
-  if (rest.max_solve_time <= 0.0) return first;
-  return shorter_outcome(std::move(first), attempt(*warm, false, 0.0, rest));
+  if (rest.max_solve_time <= 0.0) return best;
+  return shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest));
 }
 
 }  // namespace toptraj::detail
