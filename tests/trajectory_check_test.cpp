@@ -71,6 +71,21 @@ TEST(TrajectoryCheck, DeviationIsTheMinimumDistanceToTheCurve) {
   EXPECT_NE(check.first_failure(problem).find("max_deviation"), std::string::npos);
 }
 
+TEST(TrajectoryCheck, DeviationAllowsTheRoundingOfHugeCoordinatesOnly) {
+  // A line along x at 1 rad/s for 1e9 s, past a waypoint at x = 5e8 rad, off the line in y by the tolerance
+  // plus 3e-8 rad: below the resolution of positions near 5e8 rad (an ulp is 6e-8), so rounding; 1e-6 over is not.
+  Trajectory trajectory(2);
+  trajectory.append_piece(1e9, constant_acceleration_piece(vector2(0, 0), vector2(1, 0), vector2(0, 0)));
+  Problem problem = testing::make_problem({{0, 0}, {5e8, 0.3 + 3e-8}, {1e9, 0}}, {1, 1}, {1, 1}, 0.3);
+  problem.start_velocity = problem.end_velocity = vector2(1, 0);
+  const TrajectoryCheck check = check_trajectory(trajectory, problem);
+  EXPECT_NEAR(check.max_deviation, 0.3 + 3e-8, 1e-12);
+  EXPECT_TRUE(check.passes(problem)) << check.first_failure(problem);
+  problem.waypoints(1, 1) = 0.3 + 1e-6;
+  const std::string failure = check_trajectory(trajectory, problem).first_failure(problem);
+  EXPECT_NE(failure.find("max_deviation"), std::string::npos) << failure;
+}
+
 TEST(TrajectoryCheck, PathDeviationOfABlendIsItsDistanceFromBothLines) {
   // The blend above, cut at the corner's time 0.5 s: up to then it is y = t^2/2 <= 1/8 from the incoming line,
   // after it as far from the outgoing one; at 0.5 s it is (-1/8, 1/8), 1/8 from both.

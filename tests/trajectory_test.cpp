@@ -61,6 +61,20 @@ TEST(Trajectory, TinyPieceAfterALongOneKeepsItsDuration) {
   EXPECT_EQ(trajectory.duration(), 1e4);
 }
 
+TEST(Trajectory, EndStateIsTheLastPieceAtItsOwnDuration) {
+  // Coast at 1 rad/s for 1.8e8 s, then brake to rest in 0.6 s. duration() minus the last start time is off
+  // the 0.6 s by rounding (an ulp of 1.8e8 s is 3e-8 s), which would leave 5e-8 rad/s at the end.
+  Trajectory trajectory(1);
+  const Eigen::VectorXd one = Eigen::VectorXd::Ones(1), zero = Eigen::VectorXd::Zero(1);
+  const double braking = 0.6;
+  trajectory.append_piece(1.8e8, constant_acceleration_piece(zero, one, zero));
+  trajectory.append_piece(braking, constant_acceleration_piece(1.8e8 * one, one, -one / braking));
+  ASSERT_NE(trajectory.duration() - trajectory.piece_start_time(1), braking);  // the rounding is there
+  EXPECT_NEAR(trajectory.velocity_at(trajectory.duration())(0), 0.0, 1e-15);
+  EXPECT_EQ(trajectory.acceleration_at(trajectory.duration())(0), -1.0 / braking);
+  EXPECT_EQ(trajectory.position_at(trajectory.duration())(0), 1.8e8 + braking / 2.0);
+}
+
 TEST(Trajectory, RejectsBadPieces) {
   Trajectory trajectory(2);
   const PieceCoefficients piece = constant_acceleration_piece(vector2(0, 0), vector2(0, 0), vector2(0, 0));

@@ -61,7 +61,8 @@ class Trajectory {
 
   /// Index of the piece that holds time t (t clamped to [0, duration]).
   int piece_index_at(double t) const;
-  /// Position, velocity, acceleration and jerk at t (clamped to [0, duration]).
+  /// Position, velocity, acceleration and jerk at t (clamped to [0, duration]); at the duration itself, the
+  /// last piece at its own duration (the exact end state, however long the trajectory).
   JointState state_at(double t) const;
   Eigen::VectorXd position_at(double t) const;
   Eigen::VectorXd velocity_at(double t) const;

@@ -16,7 +16,7 @@ struct CheckTolerances {
   double limit_ratio = 1e-9;  ///< a limit ratio may reach 1 + this
   double continuity = 1e-9;   ///< relative position/velocity jump allowed at a breakpoint
   double boundary = 1e-9;     ///< relative start/end state error allowed
-  double deviation = 1e-9;    ///< [rad] added to the problem's tolerance
+  double deviation = 1e-9;    ///< [rad] added to the problem's tolerance, with 4 ulps of the largest coordinate
 };
 
 /// What the exact check measured.

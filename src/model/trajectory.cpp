@@ -52,7 +52,9 @@ Eigen::VectorXd Trajectory::derivative_at(double t, int order) const {
   if (pieces_.empty()) return value;
   t = std::clamp(t, 0.0, duration());
   const int piece = piece_index_at(t);
-  const double tau = t - breakpoints_[piece];
+  // The end is the last piece at its own duration: duration() - its start time can differ from that by an
+  // ulp of the duration, which moves the end state on long trajectories (1e8 s: 3e-8 s).
+  const double tau = t == duration() ? piece_durations_.back() : t - breakpoints_[piece];
   const PieceCoefficients& coefficients = pieces_[piece];
   // d^order/dtau^order of sum_k c_k tau^k, by Horner on the differentiated coefficients.
   for (int k = kMaxPieceDegree; k >= order; --k) {

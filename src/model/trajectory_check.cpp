@@ -331,7 +331,9 @@ std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTo
     return describe("start velocity error", start_velocity_error, tolerances.boundary * velocity_scale);
   if (!(end_velocity_error <= tolerances.boundary * velocity_scale))
     return describe("end velocity error", end_velocity_error, tolerances.boundary * velocity_scale);
-  if (!(max_deviation <= problem.tolerance + tolerances.deviation))
+  // A position of size S is held to an ulp of S (1.2e-7 rad at 5.6e8 rad), and so is its distance from a waypoint.
+  const double deviation_rounding = 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
+  if (!(max_deviation <= problem.tolerance + tolerances.deviation + deviation_rounding))
     return describe("max_deviation", max_deviation, problem.tolerance);
   return {};
 }
