@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace toptraj {
 namespace {
@@ -185,11 +186,15 @@ void TrapezoidNlp::visit_hessian(std::span<const double> x, std::span<const doub
     w.h_v0v1 = lf * f.h_v0v1 + ln * n.h_v0v1;
     return w;
   };
+  // Each (segment, joint)'s weights once: this segment's and, for the waypoint between them, the next one's.
+  std::vector<Reach> current(static_cast<std::size_t>(joint_count_)), next(static_cast<std::size_t>(joint_count_));
+  for (int j = 0; j < joint_count_; ++j) next[j] = weighted(0, j);
   for (int i = 0; i < segment_count_; ++i) {
+    std::swap(current, next);
     const int t = duration_index(i);
     double tt = 0.0;
     for (int j = 0; j < joint_count_; ++j) {
-      const Reach w = weighted(i, j);
+      const Reach& w = current[j];
       tt += w.h_tt;
       const Velocity start = velocity_at(i, j), end = velocity_at(i + 1, j);
       if (start.index >= 0) lower(t, start.index, w.h_tv0);
@@ -198,9 +203,10 @@ void TrapezoidNlp::visit_hessian(std::span<const double> x, std::span<const doub
     }
     lower(t, t, tt);
     if (i + 1 == segment_count_) continue;
+    for (int j = 0; j < joint_count_; ++j) next[j] = weighted(i + 1, j);
     for (int j = 0; j < joint_count_; ++j) {  // waypoint i + 1: the end of segment i and the start of segment i + 1
       const int v = waypoint_velocity_index(i + 1, j);
-      lower(v, v, weighted(i, j).h_v1v1 + weighted(i + 1, j).h_v0v0);
+      lower(v, v, current[j].h_v1v1 + next[j].h_v0v0);
     }
   }
 }
