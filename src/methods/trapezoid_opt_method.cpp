@@ -39,11 +39,6 @@ struct TimedVelocities {
   WaypointVelocityTiming timing;
 };
 
-struct CheckedStart {
-  TimedVelocities timed;
-  CheckedTrajectory checked;
-};
-
 // `velocities` times `fraction`, each interior waypoint's vector scaled down until every joint is within its limit.
 Eigen::MatrixXd scaled_into_limits(const Problem& problem, const Eigen::MatrixXd& velocities, double fraction) {
   Eigen::MatrixXd scaled = velocities;
@@ -57,10 +52,10 @@ Eigen::MatrixXd scaled_into_limits(const Problem& problem, const Eigen::MatrixXd
 // The closed-form candidates, shortest first: the stop timing (every waypoint velocity 0: trapezoid-stop's
 // velocities, each segment time- instead of phase-synchronized, so never longer) and the clamped cubic spline's
 // knot velocities (the spline timed by the stop durations), scaled into the limits at several fractions.
-// The first that builds and passes the exact check is the warm start.
-std::optional<CheckedStart> best_warm_start(const Problem& problem, std::string& why) {
+// The first that builds and passes the exact check is the warm start. `reasons` collects why candidates could
+// not be timed.
+std::vector<TimedVelocities> warm_start_candidates(const Problem& problem, std::string& reasons) {
   std::vector<TimedVelocities> candidates;
-  std::string reasons;
   auto add = [&](const char* name, Eigen::MatrixXd velocities) {
     try {
       WaypointVelocityTiming timing = time_waypoint_velocities(problem, velocities);
@@ -81,25 +76,16 @@ std::optional<CheckedStart> best_warm_start(const Problem& problem, std::string&
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.timing.duration < b.timing.duration; });
-  for (TimedVelocities& candidate : candidates) {
-    std::string rejected;
-    if (std::optional<CheckedTrajectory> checked = checked_trajectory(
-            problem, [&] { return waypoint_velocity_trajectory(problem, candidate.timing); }, rejected))
-      return CheckedStart{std::move(candidate), std::move(*checked)};
-    reasons += rejected + "; ";
-  }
-  why = reasons;
-  return std::nullopt;
+  return candidates;
 }
 
-// trapezoid-opt on a problem whose every waypoint is passed exactly.
-MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
-  std::string why;
-  std::optional<CheckedStart> warm = best_warm_start(problem, why);
-  if (!warm) return method_failure("no feasible warm start: " + why);
-  const TimedVelocities start = std::move(warm->timed);
-  auto attempt = [&](CheckedTrajectory checked, bool adaptive_barrier, const SolveOptions& run_options) {
-    return run_nlp_method(std::move(checked), [&] {
+// trapezoid-opt from the warm start `start` (its trajectory `warm`): the monotone run, and the adaptive one where
+// that ended in a fallback or wandered. `warm` may still be unchecked (no check): then the answer is `warm`'s
+// trajectory exactly when the returned outcome has no check either.
+MethodOutcome solve_from(const Problem& problem, const TimedVelocities& start, const CheckedTrajectory& warm,
+                         const SolveOptions& options) {
+  auto attempt = [&](bool adaptive_barrier, const SolveOptions& run_options) {
+    return run_nlp_method(warm, [&] {
       auto nlp = std::make_unique<TrapezoidNlp>(problem);
       NlpMethodParts parts;
       parts.warm_variables = nlp->variables_from_timing(start.velocities, start.timing);
@@ -120,7 +106,7 @@ MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOpt
     }, run_options);
   };
   const auto started = std::chrono::steady_clock::now();
-  MethodOutcome first = attempt(warm->checked, false, options);
+  MethodOutcome first = attempt(false, options);
   const bool wandered = first.nlp.iterations > kWanderingIterations;
   if (first.termination != Termination::fallback && !wandered) return first;
   // The NLP is not convex: when the monotone barrier update ends in a fallback (most often a local optimum
@@ -129,13 +115,48 @@ MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOpt
   SolveOptions second_options = options;
   second_options.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (second_options.max_solve_time <= 0.0) return first;
-  MethodOutcome second = attempt(std::move(warm->checked), true, second_options);
+  MethodOutcome second = attempt(true, second_options);
   MethodOutcome& used = second.termination == Termination::success &&
                                 second.trajectory.duration() <= first.trajectory.duration()
                             ? second
                             : first;
   add_attempt_cost(used.nlp, (&used == &second ? first : second).nlp);
   return std::move(used);
+}
+
+// trapezoid-opt on a problem whose every waypoint is passed exactly. The warm start is the first candidate that
+// passes the exact check; the shortest is tried first without its check, which waits until its trajectory is
+// returned: most often the NLP's own, checked answer is (at 1,000 waypoints the check costs 9 % of the solve).
+// Should the shortest candidate be returned and fail, the method starts over from the first candidate that passes.
+MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
+  std::string why;
+  const std::vector<TimedVelocities> candidates = warm_start_candidates(problem, why);
+  if (candidates.empty()) return method_failure("no feasible warm start: " + why);
+  std::optional<Trajectory> shortest;
+  try {
+    shortest = waypoint_velocity_trajectory(problem, candidates.front().timing);
+  } catch (const std::exception& error) {
+    why += std::string(error.what()) + "; ";
+  }
+  if (shortest) {
+    const double duration = shortest->duration();
+    MethodOutcome outcome = solve_from(problem, candidates.front(), {std::move(*shortest), duration, std::nullopt}, options);
+    if (outcome.check) return outcome;  // the NLP's answer, checked
+    std::string rejected;
+    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return outcome.trajectory; }, rejected)) {
+      outcome.check = std::move(checked->check);
+      return outcome;
+    }
+    why += rejected + "; ";
+  }
+  for (std::size_t c = 1; c < candidates.size(); ++c) {
+    std::string rejected;
+    if (std::optional<CheckedTrajectory> checked = checked_trajectory(
+            problem, [&] { return waypoint_velocity_trajectory(problem, candidates[c].timing); }, rejected))
+      return solve_from(problem, candidates[c], *checked, options);
+    why += rejected + "; ";
+  }
+  return method_failure("no feasible warm start: " + why);
 }
 
 }  // namespace
