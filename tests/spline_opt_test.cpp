@@ -463,5 +463,33 @@ TEST(SplineOpt, ExtraKnotsNeverLengthen) {
   EXPECT_LE(denser.trajectory.duration(), classic.trajectory.duration() * (1.0 + 1e-6));
 }
 
+// Copies of waypoints 1e-8 rad away, within the tolerance of 1e-7: the NLP runs on the waypoints without them, so
+// the answer is the one of the problem without the copies (before the rule, such copies sent Ipopt into thousands
+// of iterations), and it passes each copy within its distance.
+TEST(SplineOptNearRepeated, CoveredWaypointsCostNothing) {
+  const Problem plain = testing::make_problem({{0, 0, 0}, {1, 0.5, -0.2}, {1.5, 1.5, 0.3}, {0.5, 2, 1}, {0, 1, 0.5}},
+                                              {1, 1.5, 2}, {2, 1, 3}, 1e-7);
+  Problem repeated = plain;
+  const Eigen::Vector3d offset = 1e-8 * Eigen::Vector3d(0.6, -0.8, 0.0);
+  repeated.waypoints.resize(3, 7);
+  repeated.waypoints << plain.waypoints.leftCols(2), plain.waypoint(1) + offset, plain.waypoints.middleCols(2, 2),
+      plain.waypoint(3) - offset, plain.waypoint(4);
+  SolveOptions options;
+  options.max_solve_time = 5.0;  // a degenerate run would end in a fallback long before the default 30 s
+  for (const bool jerk : {false, true}) {
+    const Problem with = jerk ? with_jerk(plain, 5.0) : plain, repeated_with = jerk ? with_jerk(repeated, 5.0) : repeated;
+    const SolveResult expected = solve(with, "spline-opt", options);
+    const SolveResult result = solve(repeated_with, "spline-opt", options);
+    ASSERT_EQ(expected.termination, Termination::success) << expected.status;
+    EXPECT_EQ(result.termination, Termination::success) << "jerk " << jerk << ": " << result.status;
+    EXPECT_EQ(result.check.first_failure(repeated_with), "") << "jerk " << jerk;
+    EXPECT_EQ(result.trajectory.duration(), expected.trajectory.duration()) << "jerk " << jerk << ": the same NLP";
+    EXPECT_LE(result.check.max_deviation, 1e-8 + 1e-14) << "jerk " << jerk;
+    EXPECT_EQ(result.trajectory.waypoint_times().size(), static_cast<std::size_t>(repeated.waypoint_count()));
+    if (const SolveResult spline = solve(repeated_with, "cubic-spline"); !jerk && spline.is_usable())
+      EXPECT_LE(result.trajectory.duration(), spline.trajectory.duration() * (1.0 + 1e-9));
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

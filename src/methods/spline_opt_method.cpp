@@ -15,6 +15,7 @@
 #include "laws/knot_spline.hpp"
 #include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
+#include "methods/waypoints_within_tolerance.hpp"
 #include "nlp/spline_nlp.hpp"
 #include "toptraj/trajectory_check.hpp"
 
@@ -217,9 +218,7 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
   }, options);
 }
 
-}  // namespace
-
-MethodOutcome run_spline_opt(const Problem& problem, const SolveOptions& options) {
+MethodOutcome spline_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
   const KnotLayout layout = KnotLayout::classic(problem.segment_count(), options.spline_opt_extra_knots);
   std::string why;
   std::optional<WarmSpline> warm;
@@ -227,7 +226,7 @@ MethodOutcome run_spline_opt(const Problem& problem, const SolveOptions& options
     // More knots start from the classic answer, so that they can only shorten it.
     SolveOptions classic_options = options;
     classic_options.spline_opt_extra_knots = 0;
-    const MethodOutcome classic = run_spline_opt(problem, classic_options);
+    const MethodOutcome classic = spline_through_every_waypoint(problem, classic_options);
     if (classic.termination == Termination::failure) return classic;
     warm = refined(problem, KnotLayout::classic(problem.segment_count()), layout, classic.trajectory, why);
   } else {
@@ -265,6 +264,30 @@ MethodOutcome run_spline_opt(const Problem& problem, const SolveOptions& options
   both.cold_solve_time_ms = first.cold_solve_time_ms;
   both.warm_start_duration = first.warm_start_duration;
   return exact;
+}
+
+}  // namespace
+
+MethodOutcome run_spline_opt(const Problem& problem, const SolveOptions& options) {
+  // Waypoints that the tolerance already covers get no piece of their own (methods/waypoints_within_tolerance.hpp).
+  MethodOutcome outcome = without_covered_waypoints(problem, options, spline_through_every_waypoint);
+  if (!drop_covered_waypoints(problem).any()) return outcome;
+  // Through every waypoint the NLP never ends longer than its warm start (cubic-spline's spline is one of them).
+  // Without the covered waypoints it starts from other splines and may end longer, so that start is compared here.
+  std::string why;
+  std::optional<WarmSpline> through_every = best_warm_start(problem, KnotLayout::classic(problem.segment_count()), options, why);
+  if (!through_every ||
+      (outcome.termination != Termination::failure && !(through_every->checked.duration < outcome.trajectory.duration())))
+    return outcome;
+  MethodOutcome fallback;
+  fallback.termination = Termination::fallback;
+  fallback.status = "fallback: the warm start through every waypoint is shorter than the NLP's answer without the "
+                    "waypoints the tolerance covers (" + outcome.status + ")";
+  fallback.trajectory = std::move(through_every->checked.trajectory);
+  fallback.check = std::move(through_every->checked.check);
+  fallback.nlp = outcome.nlp;
+  fallback.nlp.warm_start_duration = through_every->checked.duration;
+  return fallback;
 }
 
 }  // namespace toptraj::detail

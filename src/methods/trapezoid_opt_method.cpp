@@ -163,14 +163,7 @@ MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOpt
 
 MethodOutcome run_trapezoid_opt(const Problem& problem, const SolveOptions& options) {
   // Waypoints that the tolerance already covers get no segment of their own (methods/waypoints_within_tolerance.hpp).
-  const ThinnedWaypoints thinned = drop_covered_waypoints(problem);
-  if (!thinned.any()) return time_through_every_waypoint(problem, options);
-  MethodOutcome outcome = time_through_every_waypoint(thinned.thinned, options);
-  const std::vector<double>& times = outcome.trajectory.waypoint_times();
-  if (static_cast<int>(times.size()) == thinned.thinned.waypoint_count())
-    outcome.trajectory.set_waypoint_times(thinned.waypoint_times(times));
-  outcome.check.reset();  // it was for the thinned problem: solve() checks against this one
-  return outcome;
+  return without_covered_waypoints(problem, options, time_through_every_waypoint);
 }
 
 }  // namespace toptraj::detail

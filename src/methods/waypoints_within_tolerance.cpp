@@ -27,6 +27,17 @@ ThinnedWaypoints drop_covered_waypoints(const Problem& problem) {
   return result;
 }
 
+MethodOutcome without_covered_waypoints(const Problem& problem, const SolveOptions& options, WaypointMethod method) {
+  const ThinnedWaypoints thinned = drop_covered_waypoints(problem);
+  if (!thinned.any()) return method(problem, options);
+  MethodOutcome outcome = method(thinned.thinned, options);
+  const std::vector<double>& times = outcome.trajectory.waypoint_times();
+  if (static_cast<int>(times.size()) == thinned.thinned.waypoint_count())
+    outcome.trajectory.set_waypoint_times(thinned.waypoint_times(times));
+  outcome.check.reset();  // it was for the thinned problem
+  return outcome;
+}
+
 std::vector<double> ThinnedWaypoints::waypoint_times(const std::vector<double>& thinned_times) const {
   std::vector<double> times;
   times.reserve(kept.size());

@@ -1,13 +1,14 @@
 #pragma once
-// Private: near-repeated interior waypoints that the tolerance already covers. trapezoid-opt passes its waypoints
-// exactly, and where two are a tiny distance apart its NLP degenerates: every row of the segment between them
-// is active as its duration and velocity change tend to 0 together, Ipopt's multipliers grow without bound, and
-// it runs into its iteration or time limit (docs/trapezoid-opt.md, "Near-repeated waypoints"). A waypoint that
+// Private: near-repeated interior waypoints that the tolerance already covers. trapezoid-opt and spline-opt pass
+// their waypoints exactly, and where two are a tiny distance apart their NLPs degenerate: every row of the segment
+// between them is active as its duration and velocity change tend to 0 together, Ipopt's multipliers grow without
+// bound, and it runs into its iteration or time limit (docs/trapezoid-opt.md, "Near-repeated waypoints"). A waypoint that
 // close to the last kept one, and within the problem's tolerance of it, needs no segment of its own: a trajectory
 // through the kept one passes it within the tolerance, which is all the problem asks.
 
 #include <vector>
 
+#include "methods/method_registry.hpp"
 #include "toptraj/problem.hpp"
 
 namespace toptraj::detail {
@@ -33,5 +34,11 @@ struct ThinnedWaypoints {
 /// Drops every interior waypoint of `problem` (defaults filled in) that is near-repeated and within the tolerance
 /// (plus kCoveredSlackShare of the check's slack) of the last kept waypoint.
 ThinnedWaypoints drop_covered_waypoints(const Problem& problem);
+
+/// A method that passes every waypoint exactly.
+using WaypointMethod = MethodOutcome (*)(const Problem&, const SolveOptions&);
+/// `method` on the problem without its covered waypoints, its waypoint times given back for every waypoint of the
+/// problem; `method` on the problem itself when none is covered. The answer is checked by solve(), against `problem`.
+MethodOutcome without_covered_waypoints(const Problem& problem, const SolveOptions& options, WaypointMethod method);
 
 }  // namespace toptraj::detail
