@@ -1,5 +1,6 @@
 // spline-opt at scale: 7 joints, 10 / 100 / 1,000 waypoints, with and without the Panda's jerk limit (7,500 rad/s^3).
-// Targets (issue 9): 10 waypoints <= 5 ms, 1,000 waypoints <= 1 s, cost linear in the waypoints.
+// Targets (issue 9): 10 waypoints <= 5 ms, 1,000 waypoints <= 1 s, cost linear in the waypoints; issue 10: 2 / 40 /
+// 150 ms at 10 / 100 / 1,000 waypoints, median over seeded walks.
 
 #include <benchmark/benchmark.h>
 
@@ -26,6 +27,13 @@ BENCHMARK(BM_SplineOptSolve)
     ->ArgNames({"waypoints", "jerk"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The whole method on the seeded walks (bench::time_method_on_walks: seeds 1-7, the median of each walk's best), as
+// issue 10's targets are stated; without jerk.
+void BM_SplineOptWalks(benchmark::State& state) { bench::time_method_on_walks(state, "spline-opt"); }
+
+BENCHMARK(BM_SplineOptWalks)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_SplineOptWalks)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 // The reference in the same run (the machine is shared): cubic-spline, spline-opt's first warm start, whole solve().
 void BM_CubicSplineSolve(benchmark::State& state) {
