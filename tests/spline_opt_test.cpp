@@ -463,6 +463,20 @@ TEST(SplineOpt, ExtraKnotsNeverLengthen) {
   EXPECT_LE(denser.trajectory.duration(), classic.trajectory.duration() * (1.0 + 1e-6));
 }
 
+// Soak problem 223 of seed 7 (moving ends): Ipopt converges (1.42 s against the warm start's 4.34 s), but the spline
+// re-solved from its durations breaks the acceleration limit by 1.2e-6 (its short pieces amplify the solver's
+// residuals, and with the end at full speed a stretch does not scale it back). The solver's own spline is used then.
+TEST(SplineOpt, ConvergedPointWhoseReSolveBreaksALimitIsUsedAsSolved) {
+  Problem problem = testing::make_problem({{0.759537}, {0.729536}, {0.698688}, {0.538774}, {0.454635}, {0.129599},
+                                           {0.080882}, {0.049908}, {-1.101607}, {-1.431352}},
+                                          {3.307}, {11.839});
+  problem.end_velocity = Eigen::VectorXd::Constant(1, -3.307);
+  const SolveResult result = solve(problem, "spline-opt");
+  ASSERT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_EQ(result.check.first_failure(problem), "");
+  EXPECT_LT(result.trajectory.duration(), 0.5 * result.nlp.warm_start_duration);
+}
+
 // Copies of waypoints 1e-8 rad away, within the tolerance of 1e-7: the NLP runs on the waypoints without them, so
 // the answer is the one of the problem without the copies (before the rule, such copies sent Ipopt into thousands
 // of iterations), and it passes each copy within its distance.

@@ -211,7 +211,14 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
       const std::vector<double> durations = formulation.durations(x);
       std::optional<WarmSpline> solved =
           scaled_into_limits(problem, layout, durations, &extra_positions, kRoundingStretch, rejected);
-      return solved ? std::optional<CheckedTrajectory>(std::move(solved->checked)) : std::nullopt;
+      if (solved) return std::optional<CheckedTrajectory>(std::move(solved->checked));
+      // Short pieces can amplify the solver's residuals in the re-solve beyond a stretch's reach (with boundary
+      // velocities it does not scale): then the solver's own spline, whose equalities hold to its residual.
+      std::string as_solved_why;
+      std::optional<CheckedTrajectory> as_solved = checked_trajectory(
+          problem, [&] { return knot_spline_trajectory(formulation.spline_of(x), layout); }, as_solved_why);
+      if (!as_solved) rejected += "; as solved: " + as_solved_why;
+      return as_solved;
     };
     parts.nlp = std::move(nlp);
     return parts;

@@ -344,4 +344,19 @@ Eigen::MatrixXd SplineNlp::extra_knot_positions(std::span<const double> x) const
   return positions;
 }
 
+detail::KnotSpline SplineNlp::spline_of(std::span<const double> x) const {
+  detail::KnotSpline spline;
+  spline.durations = durations(x);
+  spline.positions = extra_knot_positions(x);
+  for (int w = 0; w < problem_.waypoint_count(); ++w) spline.positions.col(layout_.waypoint_knots[w]) = problem_.waypoint(w);
+  spline.velocities.resize(problem_.joint_count(), layout_.knot_count());
+  spline.accelerations.resize(problem_.joint_count(), layout_.knot_count());
+  for (int j = 0; j < problem_.joint_count(); ++j)
+    for (int k = 0; k < layout_.knot_count(); ++k) {
+      spline.velocities(j, k) = x[velocity_index(j, k)] * problem_.limits.velocity(j);
+      spline.accelerations(j, k) = x[acceleration_index(j, k)] * problem_.limits.acceleration(j);
+    }
+  return spline;
+}
+
 }  // namespace toptraj

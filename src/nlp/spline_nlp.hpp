@@ -85,6 +85,9 @@ class SplineNlp final : public SparseNlp {
   /// The piece durations [s] and the extra knots' positions (one row per joint, one column per knot) of x.
   std::vector<double> durations(std::span<const double> x) const;
   Eigen::MatrixXd extra_knot_positions(std::span<const double> x) const;
+  /// The spline that x holds: its durations and knot values as they are, not re-solved (the equalities hold to the
+  /// solver's residual).
+  detail::KnotSpline spline_of(std::span<const double> x) const;
 
  private:
   // c x_a x_b^power (b < 0 when power is 0): every term of every constraint is of this form.
