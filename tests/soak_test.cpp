@@ -194,8 +194,8 @@ TEST(Soak, BlendOptRescaledFallbacksAreNoLongerThanUnscaledOnes) {
 
 // The seeded subset of the soak that the default suite runs (the full counts: docs/reliability.md): 10^4
 // problems (10^5 in the long run) for the closed-form methods, one block in 20 for blend-fixed (ten times
-// slower than the others) and one in 100 for each NLP method (Ipopt runs one at a time), so that it stays
-// well under a minute on 2 cores. Under a sanitizer (scripts/sanitize.sh, which .ci/run runs) every method runs
+// slower than the others) and one in 100 for each NLP method (Ipopt runs one at a time), so that it stays within
+// a few minutes on 2 cores (the slowest test of the default suite: 160-370 s measured at loads of 4 to 9). Under a sanitizer (scripts/sanitize.sh, which .ci/run runs) every method runs
 // on one block in ten of that (1,000 problems for the closed-form methods, 50 for blend-fixed, 10 for each NLP
 // method; testing::kSanitizerStride): the instrumented build is several times slower and .ci/run must stay
 // within 30 minutes.

@@ -500,8 +500,9 @@ TEST(SplineOptNearRepeated, CoveredWaypointsCostNothing) {
     EXPECT_EQ(result.trajectory.duration(), expected.trajectory.duration()) << "jerk " << jerk << ": the same NLP";
     EXPECT_LE(result.check.max_deviation, 1e-8 + 1e-14) << "jerk " << jerk;
     EXPECT_EQ(result.trajectory.waypoint_times().size(), static_cast<std::size_t>(repeated.waypoint_count()));
-    if (const SolveResult spline = solve(repeated_with, "cubic-spline"); !jerk && spline.is_usable())
+    if (const SolveResult spline = solve(repeated_with, "cubic-spline"); !jerk && spline.is_usable()) {
       EXPECT_LE(result.trajectory.duration(), spline.trajectory.duration() * (1.0 + 1e-9));
+    }
   }
 }
 
