@@ -22,8 +22,9 @@ struct Reach {
   double h_tt = 0.0, h_tv0 = 0.0, h_tv1 = 0.0, h_v0v0 = 0.0, h_v1v1 = 0.0, h_v0v1 = 0.0;
 };
 
-// Farthest distance from v0 to v1 in the time T with acceleration limit a and velocity limit 1.
-Reach farthest_reach(double v0, double v1, double t, double a) {
+// Farthest distance from v0 to v1 in the time T with acceleration limit a and velocity limit 1. Inlined into every
+// caller, so that one which reads only the value (constraints()) computes only the value.
+[[gnu::always_inline]] inline Reach farthest_reach(double v0, double v1, double t, double a) {
   Reach r;
   if (a * t + v0 + v1 <= 2.0) {  // triangle: the peak (a T + v0 + v1) / 2 stays within the limit
     const double w = v1 - v0;
@@ -46,7 +47,7 @@ Reach farthest_reach(double v0, double v1, double t, double a) {
 }
 
 // Nearest distance: the mirror image of the farthest, -farthest(-v0, -v1, T).
-Reach nearest_reach(double v0, double v1, double t, double a) {
+[[gnu::always_inline]] inline Reach nearest_reach(double v0, double v1, double t, double a) {
   const Reach f = farthest_reach(-v0, -v1, t, a);
   Reach r;
   r.value = -f.value;
@@ -94,12 +95,6 @@ TrapezoidNlp::TrapezoidNlp(const Problem& problem)
     hessian_rows_.push_back(r);
     hessian_columns_.push_back(c);
   });
-}
-
-TrapezoidNlp::Velocity TrapezoidNlp::velocity_at(int waypoint, int joint) const {
-  if (waypoint == 0) return {-1, start_velocity_(joint)};
-  if (waypoint == segment_count_) return {-1, end_velocity_(joint)};
-  return {waypoint_velocity_index(waypoint, joint), 0.0};
 }
 
 void TrapezoidNlp::variable_bounds(std::span<double> lower, std::span<double> upper) const {

@@ -86,7 +86,11 @@ class TrapezoidNlp final : public SparseNlp {
     double constant = 0.0;
   };
   double value(const Velocity& v, std::span<const double> x) const { return v.index >= 0 ? x[v.index] : v.constant; }
-  Velocity velocity_at(int waypoint, int joint) const;
+  Velocity velocity_at(int waypoint, int joint) const {
+    if (waypoint == 0) return {-1, start_velocity_(joint)};
+    if (waypoint == segment_count_) return {-1, end_velocity_(joint)};
+    return {waypoint_velocity_index(waypoint, joint), 0.0};
+  }
   template <class Emit>
   void visit_jacobian(std::span<const double> x, Emit&& emit) const;
   template <class Emit>
