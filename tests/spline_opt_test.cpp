@@ -435,6 +435,40 @@ TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
   EXPECT_NEAR(continued.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
 }
 
+// The default adapter with NlpRunOptions::constant_jacobian_regularization off: the regularization of spline-opt's
+// exact run before that option.
+class ShrinkingJacobianRegularizationBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions shrinking = options;
+    shrinking.constant_jacobian_regularization = false;
+    return detail::ipopt_backend().solve(nlp, start, shrinking);
+  }
+};
+
+// NlpRunOptions::constant_jacobian_regularization (spline-opt's exact run): a zero pivot of the unpivoted
+// factorization gets Ipopt's constraint regularization at 1e-8 instead of 1e-8 mu^0.25. On the 100-waypoint walk of
+// seed 1 the exact run then converges unpivoted, where with the shrinking regularization it stalls at Ipopt's
+// acceptable level and MUMPS continues it: fewer iterations (84 against 97 when this was written), and MUMPS' own
+// answer to 1e-9 relative.
+TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStalls) {
+  const Problem problem = bench::arm_walk(100, 1);
+  const SolveResult constant = solve(problem, "spline-opt");
+  ASSERT_EQ(constant.termination, Termination::success) << constant.status;
+  SolveOptions options;
+  const ShrinkingJacobianRegularizationBackend shrinking_backend;
+  options.nlp_backend = &shrinking_backend;
+  const SolveResult shrinking = solve(problem, "spline-opt", options);
+  ASSERT_EQ(shrinking.termination, Termination::success) << shrinking.status;
+  const MumpsOnlyBackend mumps_only;
+  options.nlp_backend = &mumps_only;
+  const SolveResult mumps = solve(problem, "spline-opt", options);
+  ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
+  EXPECT_LT(constant.nlp.iterations, shrinking.nlp.iterations);
+  EXPECT_NEAR(constant.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+}
+
 TEST(SplineOpt, NloptAgreesAndColdStartsAreReported) {
   const Problem problem = with_jerk(testing::make_problem({{0, 0}, {1, 0.5}, {2, 0}, {1.5, -1}}, {1, 1}, {2, 2}), 5.0);
   SolveOptions options;

@@ -190,7 +190,8 @@ std::optional<WarmSpline> refined(const Problem& problem, const KnotLayout& coar
 
 // One NLP run on `layout` from `warm`, with the exact speed bound on `exact_pieces` (docs/spline-opt.md).
 MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, WarmSpline warm,
-                              const std::vector<char>& exact_pieces, const SolveOptions& options) {
+                              const std::vector<char>& exact_pieces, const SolveOptions& options,
+                              bool constant_jacobian_regularization = false) {
   const KnotSpline warm_spline = warm.spline;
   const double time_unit = warm.checked.duration / layout.piece_count();
   const double minimum_piece =
@@ -205,6 +206,7 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // An unpivoted run that stalls within ten times the tolerance is its answer, without MUMPS' rerun
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
+    parts.constant_jacobian_regularization = constant_jacobian_regularization;
     parts.checked_solution = [&problem, &layout, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
       // The solver's durations and extra knots, re-solved exactly through the waypoints.
       const Eigen::MatrixXd extra_positions = formulation.extra_knot_positions(x);
@@ -256,7 +258,10 @@ MethodOutcome spline_through_every_waypoint(const Problem& problem, const SolveO
   exact_options.warm_start = true;
   exact_options.measure_cold_start = false;
   exact_options.max_iterations = std::min(options.max_iterations, kExactRefinementIterations);
-  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options);
+  // The exact run's zero pivots get a constraint regularization that does not vanish with the barrier parameter:
+  // fewer iterations on the walks (its stall at 1,000 waypoints gone), durations within 1e-9 on the bundled sets
+  // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers.
+  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options, true);
   if (exact.termination != Termination::success) {
     // The exact run did not converge: its answer is the conservative optimum or a shorter checked point.
     exact.termination = Termination::success;

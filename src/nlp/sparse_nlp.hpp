@@ -63,6 +63,12 @@ struct NlpRunOptions {
   /// and MUMPS does not run again. Such a stall is the unpivoted factor's lost last digits (a wrong inertia, so
   /// Ipopt regularizes, docs/performance.md); set only where measured to give the same answers to 1e-9.
   bool accept_unpivoted_stall = false;
+  /// With unpivoted_kkt_factorization: when a SuiteSparse run's KKT matrix is singular (a zero pivot of the
+  /// unpivoted factorization), Ipopt's regularization of its constraint block (delta_c) stays at 1e-8 instead of
+  /// shrinking with the barrier parameter (1e-8 mu^0.25, 1.8e-11 at the final mu): Ipopt's option
+  /// jacobian_regularization_exponent 0 for those runs. Set only where measured to give the same answers to 1e-9
+  /// (docs/performance.md: spline-opt's exact run; its stall at 1,000 waypoints is gone).
+  bool constant_jacobian_regularization = false;
 };
 
 /// What one solver run returned.

@@ -285,6 +285,10 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, Kkt
   // From a warm start the least-squares estimate of the constraint multipliers (one more factorization) does
   // not save an iteration: start them at 0.
   list.SetNumericValue("constr_mult_init_max", options.warm_start ? 0.0 : 1e3);
+  // NlpRunOptions::constant_jacobian_regularization: delta_c = 1e-8 mu^exponent on a singular KKT matrix, Ipopt's
+  // default exponent 0.25 otherwise.
+  list.SetNumericValue("jacobian_regularization_exponent",
+                       options.constant_jacobian_regularization && kkt_solver == KktSolver::suitesparse_ldl ? 0.0 : 0.25);
 }
 
 // A fresh application with the fixed options, initialized; null when Ipopt rejects the options.
