@@ -511,6 +511,20 @@ TEST(SplineOpt, ConvergedPointWhoseReSolveBreaksALimitIsUsedAsSolved) {
   EXPECT_LT(result.trajectory.duration(), 0.5 * result.nlp.warm_start_duration);
 }
 
+// stress/mixed-limits: a zigzag whose joints' limits span six decades (velocity 0.001 / 1 / 1000, acceleration
+// 1000 / 1 / 0.001). Scaled by its limit, joint 0's accelerations were about 1e-8 of a unit, and Ipopt ran into
+// its 6,000-iteration limit from the 1,503 s warm start; scaled by the trajectory (SplineNlp::acceleration_unit)
+// it converges.
+TEST(SplineOpt, LimitsSpanningSixDecadesAcrossJointsConverge) {
+  Problem problem = testing::make_problem({{0.0, 0.0, 0.0}, {0.1, 0.3, -0.05}, {0.2, 0.0, -0.1}, {0.3, 0.3, -0.15},
+                                           {0.4, 0.0, -0.2}, {0.5, 0.3, -0.25}, {0.6, 0.0, -0.3}},
+                                          {0.001, 1.0, 1000.0}, {1000.0, 1.0, 0.001});
+  const SolveResult result = solve(problem, "spline-opt");
+  ASSERT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_EQ(result.check.first_failure(problem), "");
+  EXPECT_LT(result.trajectory.duration(), result.nlp.warm_start_duration);
+}
+
 // Copies of waypoints 1e-8 rad away, within the tolerance of 1e-7: the NLP runs on the waypoints without them, so
 // the answer is the one of the problem without the copies (before the rule, such copies sent Ipopt into thousands
 // of iterations), and it passes each copy within its distance.

@@ -57,6 +57,9 @@ SplineNlp::SplineNlp(const Problem& problem, detail::KnotLayout layout, double t
 }
 
 int SplineNlp::velocity_index(int joint, int knot) const { return layout_.piece_count() + joint * per_joint_ + knot; }
+double SplineNlp::acceleration_unit(int joint) const {
+  return std::min(problem_.limits.acceleration(joint), kMaxAccelerationRatio * problem_.limits.velocity(joint) / time_unit_);
+}
 int SplineNlp::acceleration_index(int joint, int knot) const {
   return layout_.piece_count() + joint * per_joint_ + layout_.knot_count() + knot;
 }
@@ -74,7 +77,7 @@ void SplineNlp::add_rows() {
   const bool jerk_limited = problem_.limits.has_jerk();
   for (int j = 0; j < problem_.joint_count(); ++j) {
     const double velocity_limit = problem_.limits.velocity(j);
-    const double ratio = problem_.limits.acceleration(j) * time_unit_ / velocity_limit;  // r_j
+    const double ratio = acceleration_unit(j) * time_unit_ / velocity_limit;  // r_j
     const double position_unit = velocity_limit * time_unit_;
     for (int i = 0; i < layout_.piece_count(); ++i) {
       const int x = duration_index(i);
@@ -126,7 +129,7 @@ void SplineNlp::add_rows() {
         }
       }
       if (jerk_limited) {
-        const double jerk_ratio = problem_.limits.acceleration(j) / (problem_.limits.jerk(j) * time_unit_);
+        const double jerk_ratio = acceleration_unit(j) / (problem_.limits.jerk(j) * time_unit_);
         // |a_(i+1) - a_i| <= u J h_i, the acceleration's change over the piece at the (shrunk) jerk limit.
         row(-kInfinity, 0.0, {{jerk_ratio, a1, -1, 0}, {-jerk_ratio, a0, -1, 0}, {-bound, x, -1, 0}});
         row(0.0, kInfinity, {{jerk_ratio, a1, -1, 0}, {-jerk_ratio, a0, -1, 0}, {bound, x, -1, 0}});
@@ -180,8 +183,8 @@ void SplineNlp::variable_bounds(std::span<double> lower, std::span<double> upper
     for (int k = 0; k <= last; ++k) {
       lower[velocity_index(j, k)] = -bound;
       upper[velocity_index(j, k)] = bound;
-      lower[acceleration_index(j, k)] = -bound;
-      upper[acceleration_index(j, k)] = bound;
+      lower[acceleration_index(j, k)] = -bound * problem_.limits.acceleration(j) / acceleration_unit(j);
+      upper[acceleration_index(j, k)] = bound * problem_.limits.acceleration(j) / acceleration_unit(j);
       if (const int p = position_index(j, k); p >= 0) {
         lower[p] = -kInfinity;
         upper[p] = kInfinity;
@@ -279,7 +282,7 @@ std::vector<double> SplineNlp::variables_from_spline(const detail::KnotSpline& s
     const double velocity_limit = problem_.limits.velocity(j);
     for (int k = 0; k < layout_.knot_count(); ++k) {
       x[velocity_index(j, k)] = spline.velocities(j, k) / velocity_limit;
-      x[acceleration_index(j, k)] = spline.accelerations(j, k) / problem_.limits.acceleration(j);
+      x[acceleration_index(j, k)] = spline.accelerations(j, k) / acceleration_unit(j);
       if (const int p = position_index(j, k); p >= 0) x[p] = spline.positions(j, k) / (velocity_limit * time_unit_);
     }
   }
@@ -290,7 +293,7 @@ std::vector<double> SplineNlp::variables_from_spline(const detail::KnotSpline& s
 void SplineNlp::set_margins(std::span<double> x) const {
   const double bound = 1.0 - kLimitMargin;
   for (int j = 0; j < problem_.joint_count(); ++j) {
-    const double ratio = problem_.limits.acceleration(j) * time_unit_ / problem_.limits.velocity(j);
+    const double ratio = acceleration_unit(j) * time_unit_ / problem_.limits.velocity(j);
     for (int i = 0; i < layout_.piece_count(); ++i) {
       if (margin_index(j, i, 0) < 0) continue;
       const double b0 = x[velocity_index(j, i)], b2 = x[velocity_index(j, i + 1)];
@@ -354,7 +357,7 @@ detail::KnotSpline SplineNlp::spline_of(std::span<const double> x) const {
   for (int j = 0; j < problem_.joint_count(); ++j)
     for (int k = 0; k < layout_.knot_count(); ++k) {
       spline.velocities(j, k) = x[velocity_index(j, k)] * problem_.limits.velocity(j);
-      spline.accelerations(j, k) = x[acceleration_index(j, k)] * problem_.limits.acceleration(j);
+      spline.accelerations(j, k) = x[acceleration_index(j, k)] * acceleration_unit(j);
     }
   return spline;
 }

@@ -2,11 +2,12 @@
 // The spline-opt NLP (docs/spline-opt.md): the shortest C2 cubic spline through every waypoint on a knot layout
 // (laws/knot_spline.hpp), after Lin, Chang & Luh (1983). Solver-independent; exact sparse derivatives.
 //
-// Variables, scaled (T = time_unit(), per joint j: V_j, A_j its limits):
+// Variables, scaled (T = time_unit(), per joint j: V_j, A_j its limits, S_j = min(A_j, 100 V_j / T) its
+// acceleration unit, acceleration_unit()):
 //   x_i = h_i / T                   piece durations, i = 0..K-1 (K pieces, K+1 knots)
-//   per joint j, knots k = 0..K:    v_jk / V_j, a_jk / A_j, and for extra knots p_jk / (V_j T)
+//   per joint j, knots k = 0..K:    v_jk / V_j, a_jk / S_j, and for extra knots p_jk / (V_j T)
 //   then per exact (joint, piece):  w+_ji, w-_ji, the velocity margins' auxiliaries (below)
-// Constraints per joint and piece i, with r_j = A_j T / V_j (hats are the scaled values):
+// Constraints per joint and piece i, with r_j = S_j T / V_j (hats are the scaled values):
 //   position   p^_(i+1) - p^_i - v^_i x_i - r (a^_i / 3 + a^_(i+1) / 6) x_i^2 = 0
 //   velocity   v^_(i+1) - v^_i - r (a^_i + a^_(i+1)) x_i / 2 = 0
 //   peak speed, exact (per joint and piece, or SpeedBound::exact for all; the others conservative, below): the velocity on a piece is a quadratic with Bernstein coefficients b0 = v^_i,
@@ -17,8 +18,8 @@
 //              the condition for a quadratic with end coefficients c_0, c_2 >= 0 to be >= 0 on the piece.
 //   peak speed, conservative: |v^_i + r a^_i x_i / 4|, |v^_i + r (3 a^_i + a^_(i+1)) x_i / 8|,
 //              |v^_(i+1) - r a^_(i+1) x_i / 4| <= u (the control points after one subdivision; no w)
-//   jerk       -x_i <= (A_j / (J_j T)) (a^_(i+1) - a^_i) <= x_i        (only with a jerk limit)
-// Bounds: |v^| <= u and |a^| <= u at every knot (u = 1 - kLimitMargin), boundary velocities fixed, end
+//   jerk       -x_i <= (S_j / (J_j T)) (a^_(i+1) - a^_i) <= x_i        (only with a jerk limit)
+// Bounds: |v^| <= u and |a^| <= u A_j / S_j at every knot (u = 1 - kLimitMargin), boundary velocities fixed, end
 // accelerations fixed at 0 with a jerk limit, x_i >= a small minimum.
 
 #include <span>
@@ -106,6 +107,11 @@ class SplineNlp final : public SparseNlp {
   int duration_index(int piece) const { return piece; }
   int velocity_index(int joint, int knot) const;
   int acceleration_index(int joint, int knot) const;
+  // A joint's accelerations in units of its limit, unless the limit is far above what the trajectory's time scale
+  // asks (limits spanning six decades across joints: joint 0's accelerations were 1e-8 of a unit, and a step of
+  // 1e-2 in one moved a position row by 1e6): then in units of kMaxAccelerationRatio V_j / T.
+  double acceleration_unit(int joint) const;
+  static constexpr double kMaxAccelerationRatio = 100.0;  // the largest r_j
   int position_index(int joint, int knot) const;  // -1 for a waypoint knot
   int margin_index(int joint, int piece, int side) const;  // side 0: upper (V - v), 1: lower (V + v)
   void add_rows();
