@@ -271,6 +271,22 @@ TEST(BangCoastBang, ZeroDisplacementWithEqualVelocities) {
   expect_valid_profile(input, *reverse, 4.0, "reverse");
 }
 
+TEST(BangCoastBang, TinyDisplacementFarBelowTheLimitsScaleStillMoves) {
+  // Soak problem 23419 of seed 8: 4.5e-8 rad rest to rest at vM = 121 rad/s, aM = 0.0057 rad/s^2, so vM^2 / aM
+  // is 2.6e6 rad. A slack relative to that scale accepted the zero-duration profile (and the trajectory then
+  // started at the second waypoint). The answer is the triangle T = 2 sqrt(dq / aM).
+  const BangCoastBangInput input{4.5238411683357072e-08, 0.0, 0.0, 121.46020781435499, 0.005719231107107564};
+  const BangCoastBangProfile profile = minimum_time_profile(input);
+  const double triangle = 2.0 * std::sqrt(input.displacement / input.max_acceleration);
+  EXPECT_EQ(profile.profile_case, ProfileCase::peak);
+  EXPECT_NEAR(profile.duration(), triangle, 1e-12 * triangle);
+  expect_valid_profile(input, profile, profile.duration(), "minimum time");
+  EXPECT_FALSE(profile_for_duration(input, 0.5 * triangle).has_value());
+  const std::optional<BangCoastBangProfile> stretched = profile_for_duration(input, 3.0 * triangle);
+  ASSERT_TRUE(stretched.has_value());
+  expect_valid_profile(input, *stretched, 3.0 * triangle, "stretched");
+}
+
 TEST(BangCoastBang, OvershootGoesPastTheGoalAndComesBack) {
   // v0 = 1 toward dq = 0.1 at aM = 1 needs 0.5 rad to stop: brake to a negative peak and return.
   // vp^2 = -aM dq + v0^2 / 2 (eq. 32 with a = -aM) = 0.4: vp = -sqrt(0.4), T = (1 + 2 sqrt(0.4)) s.
@@ -389,6 +405,47 @@ TEST(BangCoastBang, FeasibleDurationsAgreeWithBruteForceAndEveryProfileExists) {
   RecordProperty("blocked_intervals", gaps);
   RecordProperty("confirmed_by_brute_force", confirmed_gaps);
   RecordProperty("profiles_checked", profiles_checked);
+}
+
+TEST(BangCoastBang, MotionsFarBelowTheLimitsScaleKeepTheirProfiles) {
+  // Displacements and boundary speeds down to 1e-18 of vM^2 / aM and vM, and the same states rescaled by
+  // up to eight decades in distance and six in time: the minimum-time profile is the feasible set's minimum and
+  // reaches dq, and every end of the feasible set has a profile (time_synchronize() relies on both).
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int cases = random_case_count();
+  for (int k = 0; k < cases; ++k) {
+    BangCoastBangInput input = random_input(rng, static_cast<StateFamily>(k % kStateFamilies));
+    if (k % 2 == 0) {  // a tiny motion: dq and the boundary speeds shrunk, the limits kept
+      const double shrink = std::pow(10.0, -18.0 * unit(rng));
+      input.displacement *= shrink;
+      input.start_velocity *= std::sqrt(shrink);
+      input.end_velocity *= std::sqrt(shrink);
+    }
+    const double distance = std::pow(10.0, 16.0 * unit(rng) - 8.0), time = std::pow(10.0, 12.0 * unit(rng) - 6.0);
+    input.displacement *= distance;
+    input.start_velocity *= distance / time;
+    input.end_velocity *= distance / time;
+    input.max_velocity *= distance / time;
+    input.max_acceleration *= distance / (time * time);
+    const std::string context = describe(input);
+    const FeasibleDurations durations = feasible_durations(input);
+    const BangCoastBangProfile fastest = minimum_time_profile(input);
+    ASSERT_NEAR(fastest.duration(), durations.minimum, 1e-9 * durations.minimum) << context;
+    double position = 0.0, speed_terms = std::abs(input.displacement);
+    for (int phase = 0; phase < 3; ++phase) {
+      const double step = fastest.phase_durations[phase], v = fastest.phase_start_velocities[phase];
+      position += v * step + 0.5 * fastest.phase_accelerations[phase] * step * step;
+      speed_terms += (std::abs(v) + std::abs(fastest.phase_start_velocities[phase + 1])) * step;
+    }
+    ASSERT_NEAR(position, input.displacement, 1e-10 * speed_terms) << context;
+    for (const double end : {durations.minimum, durations.blocked_begin, durations.blocked_end}) {
+      if (!std::isfinite(end)) continue;
+      ASSERT_TRUE(profile_for_duration(input, end).has_value()) << context << " end T=" << end;
+    }
+    if (durations.minimum > 0.0 && !durations.has_blocked_interval())
+      ASSERT_FALSE(profile_for_duration(input, 0.5 * durations.minimum).has_value()) << context;
+  }
 }
 
 TEST(BangCoastBang, StretchedProfileAtTheMinimumIsTheMinimumTimeProfile) {

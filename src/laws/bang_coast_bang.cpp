@@ -23,8 +23,8 @@ namespace {
   throw std::invalid_argument(message.str());
 }
 
-// A piece shorter than this fraction of the total duration is dropped (its breakpoints coincide up to rounding).
-constexpr double kNegligiblePieceFraction = 1e-12;
+// Profiles given to profiles_to_trajectory() may differ in duration by this fraction (the synchronization's rounding).
+constexpr double kEqualDurationSlack = 1e-12;
 
 }  // namespace
 
@@ -72,7 +72,7 @@ Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles
   const double duration = profiles[0].duration();
   for (int joint = 1; joint < joint_count; ++joint) {
     const double other = profiles[joint].duration();
-    if (!(std::abs(other - duration) <= kNegligiblePieceFraction * std::max(1.0, duration)))
+    if (!(std::abs(other - duration) <= kEqualDurationSlack * std::max(1.0, duration)))
       throw std::invalid_argument("profiles_to_trajectory: profile " + std::to_string(joint) + " lasts " +
                                   std::to_string(other) + " s, profile 0 lasts " + std::to_string(duration) + " s");
   }
@@ -85,7 +85,7 @@ Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles
 
   Trajectory trajectory(joint_count);
   Eigen::VectorXd position(joint_count), velocity(joint_count), acceleration(joint_count);
-  const double negligible = kNegligiblePieceFraction * std::max(1.0, duration);
+  const double negligible = detail::negligible_piece_duration(duration);
   double piece_start = 0.0;
   for (std::size_t k = 1; k < breakpoints.size(); ++k) {
     const double piece_end = k + 1 == breakpoints.size() ? duration : breakpoints[k];
@@ -115,15 +115,6 @@ BangCoastBangInput checked_input(const BangCoastBangInput& input) {
   checked.start_velocity = std::clamp(input.start_velocity, -input.max_velocity, input.max_velocity);
   checked.end_velocity = std::clamp(input.end_velocity, -input.max_velocity, input.max_velocity);
   return checked;
-}
-
-double time_scale(const BangCoastBangInput& input) {
-  return input.max_velocity / input.max_acceleration + std::abs(input.displacement) / input.max_velocity +
-         std::abs(input.start_velocity - input.end_velocity) / input.max_acceleration;
-}
-
-double distance_scale(const BangCoastBangInput& input) {
-  return std::abs(input.displacement) + input.max_velocity * input.max_velocity / input.max_acceleration;
 }
 
 BangCoastBangProfile assemble_profile(const BangCoastBangInput& input, double coast_velocity, double first_acceleration,

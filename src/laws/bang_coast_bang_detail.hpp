@@ -1,22 +1,24 @@
 #pragma once
 // Private helpers shared by the bang-coast-bang files (src/laws/bang_coast_bang*.cpp).
 
+#include <limits>
 #include <optional>
 
 #include "toptraj/bang_coast_bang.hpp"
 
 namespace toptraj::detail {
 
-/// Rounding allowed in the law's own acceptance tests, relative to the problem's time and distance scales.
+/// Rounding allowed in the law's own acceptance tests, relative to the size of the terms each test sums.
 inline constexpr double kBangCoastBangRelativeSlack = 1e-12;
+
+/// [s] A piece of a profile's trajectory this short is dropped: its ends coincide up to a few ulps of the duration.
+/// Dropping it moves the next breakpoint's velocity by its acceleration times this, so it must stay at rounding
+/// level: at 1e-12 of the duration, 1e5-s soak trajectories broke their velocity limits by 1e-9 to 1.5e-8 and
+/// stepped in velocity by up to 9e-7 rad/s at the breakpoints of the merged pieces.
+inline double negligible_piece_duration(double duration) { return 4.0 * std::numeric_limits<double>::epsilon() * duration; }
 
 /// The input after validate_bang_coast_bang_input(), with v0 and vT clamped into [-vM, vM].
 BangCoastBangInput checked_input(const BangCoastBangInput& input);
-
-/// [s] vM/aM + |dq|/vM + |v0 - vT|/aM: the size of the durations involved.
-double time_scale(const BangCoastBangInput& input);
-/// [rad] |dq| + vM^2/aM: the size of the distances involved.
-double distance_scale(const BangCoastBangInput& input);
 
 /// The profile that ramps from v0 to `coast_velocity` with `first_acceleration` for `first_ramp` s, coasts for
 /// `coast` s, and ramps to vT with `last_acceleration` for `last_ramp` s. Durations must be >= 0. The last

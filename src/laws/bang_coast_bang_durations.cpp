@@ -114,16 +114,25 @@ FeasibleDurations feasible_durations_of_checked(const BangCoastBangInput& input)
 std::optional<BangCoastBangProfile> profile_for_checked_duration(const BangCoastBangInput& input, double duration) {
   const double v0 = input.start_velocity, vT = input.end_velocity, dq = input.displacement;
   const double vM = input.max_velocity, aM = input.max_acceleration;
-  const double time_slack = kBangCoastBangRelativeSlack * time_scale(input);
-  const double distance_slack = kBangCoastBangRelativeSlack * distance_scale(input);
+  // Rounding allowed relative to the terms summed here (not to vM / aM and vM^2 / aM, which can dwarf a tiny motion).
   const double velocity_change_time = std::abs(vT - v0) / aM;
-  if (duration < velocity_change_time - time_slack) return std::nullopt;
+  if (duration < velocity_change_time - kBangCoastBangRelativeSlack * (duration + velocity_change_time)) return std::nullopt;
 
   const double highest_boundary = std::max(v0, vT), lowest_boundary = std::min(v0, vT);
   const double highest_coast = std::clamp(0.5 * (aM * duration + v0 + vT), highest_boundary, vM);
   const double lowest_coast = std::clamp(0.5 * (-aM * duration + v0 + vT), -vM, lowest_boundary);
   const double longest = distance_with_coast_velocity(input, highest_coast, duration);
   const double shortest = distance_with_coast_velocity(input, lowest_coast, duration);
+  const auto terms = [&](double coast_velocity) {
+    const double from_start = coast_velocity - v0, to_end = coast_velocity - vT;
+    return std::abs(coast_velocity) * duration + (from_start * from_start + to_end * to_end) / (2.0 * aM);
+  };
+  // The duration itself comes rounded from the feasible set's roots, whose terms are velocities over aM: times
+  // the speed, that moves the distance too.
+  const double speed = std::max({std::abs(v0), std::abs(vT), std::abs(highest_coast), std::abs(lowest_coast)});
+  const double duration_terms = duration + (std::abs(v0) + std::abs(vT) + 2.0 * speed) / aM;
+  const double distance_slack = kBangCoastBangRelativeSlack * (std::abs(dq) + std::max(terms(highest_coast), terms(lowest_coast)) +
+                                                               speed * duration_terms);
   if (dq > longest + distance_slack || dq < shortest - distance_slack) return std::nullopt;
 
   // d(vc) = dq on the branch that holds dq: above both boundary velocities (quadratic), below both

@@ -30,32 +30,44 @@ struct Candidate {
   ProfileCase profile_case = ProfileCase::peak;
 };
 
+// The rounding each test allows is relative to the terms that candidate sums, not to the input's scales: a
+// displacement far below vM^2 / aM (4.5e-8 rad against 2.6e6 rad in a soak problem) must not be met by the
+// zero-duration candidate within a slack of 1e-12 vM^2 / aM.
 class CandidateSelector {
  public:
-  explicit CandidateSelector(const BangCoastBangInput& input)
-      : input_(input),
-        time_slack_(detail::kBangCoastBangRelativeSlack * detail::time_scale(input)),
-        distance_slack_(detail::kBangCoastBangRelativeSlack * detail::distance_scale(input)),
-        velocity_slack_(detail::kBangCoastBangRelativeSlack * input.max_velocity) {}
+  explicit CandidateSelector(const BangCoastBangInput& input) : input_(input) {}
 
   // The one acceptance check: no negative phase, |vc| <= vM, end velocity and end position met.
   void consider(const Candidate& candidate) {
-    if (candidate.first_ramp < -time_slack_ || candidate.coast < -time_slack_ || candidate.last_ramp < -time_slack_) return;
-    if (std::abs(candidate.coast_velocity) > input_.max_velocity + velocity_slack_) return;
+    const double v0 = input_.start_velocity, vT = input_.end_velocity, vc = candidate.coast_velocity;
+    const double aM = input_.max_acceleration, slack = detail::kBangCoastBangRelativeSlack;
+    // The terms of eqs. 29 and 32 (ramps' distance, peak^2 / aM), each ramp's velocity change over aM, and the
+    // coast: a distance of the size of dq and those terms, over vc.
+    const double ramp_terms = (2.0 * vc * vc + v0 * v0 + vT * vT) / (2.0 * aM);
+    const double ramps_time = (std::abs(vc - v0) + std::abs(vc - vT)) / aM;
+    const double time_slack = slack * (ramps_time + std::abs(candidate.coast) +
+                                       (vc != 0.0 ? (std::abs(input_.displacement) + ramp_terms) / std::abs(vc) : 0.0));
+    const double velocity_slack = slack * std::max({std::abs(v0), std::abs(vc), std::abs(vT)});
+    if (candidate.first_ramp < -time_slack || candidate.coast < -time_slack || candidate.last_ramp < -time_slack) return;
+    if (std::abs(vc) > input_.max_velocity + velocity_slack) return;
     const double first_ramp = std::max(candidate.first_ramp, 0.0);
     const double coast = std::max(candidate.coast, 0.0);
     const double last_ramp = std::max(candidate.last_ramp, 0.0);
     const double last_acceleration = -candidate.first_acceleration;
-    const double end_velocity = candidate.coast_velocity + last_acceleration * last_ramp;
-    if (std::abs(end_velocity - input_.end_velocity) > velocity_slack_ + std::abs(last_acceleration) * time_slack_) return;
-    const double end_position = 0.5 * (input_.start_velocity + candidate.coast_velocity) * first_ramp +
-                                candidate.coast_velocity * coast +
-                                0.5 * (candidate.coast_velocity + input_.end_velocity) * last_ramp;
-    if (std::abs(end_position - input_.displacement) > distance_slack_) return;
+    const double end_velocity = vc + last_acceleration * last_ramp;
+    if (std::abs(end_velocity - vT) > velocity_slack + std::abs(last_acceleration) * time_slack) return;
+    const double first_distance = 0.5 * (v0 + vc) * first_ramp, coast_distance = vc * coast,
+                 last_distance = 0.5 * (vc + vT) * last_ramp;
+    // The distances' own rounding, and what clamping a phase of -time_slack to 0 moves the end by.
+    const double distance_slack =
+        slack * (std::abs(input_.displacement) + ramp_terms + std::abs(first_distance) + std::abs(coast_distance) +
+                 std::abs(last_distance)) +
+        std::max({std::abs(v0), std::abs(vc), std::abs(vT)}) * time_slack;
+    if (std::abs(first_distance + coast_distance + last_distance - input_.displacement) > distance_slack) return;
     const double duration = first_ramp + coast + last_ramp;
     if (duration >= best_duration_) return;
     best_duration_ = duration;
-    best_ = detail::assemble_profile(input_, std::clamp(candidate.coast_velocity, -input_.max_velocity, input_.max_velocity),
+    best_ = detail::assemble_profile(input_, std::clamp(vc, -input_.max_velocity, input_.max_velocity),
                                      candidate.first_acceleration, last_acceleration, first_ramp, coast, last_ramp,
                                      candidate.profile_case);
   }
@@ -65,7 +77,6 @@ class CandidateSelector {
 
  private:
   BangCoastBangInput input_;
-  double time_slack_, distance_slack_, velocity_slack_;
   double best_duration_ = std::numeric_limits<double>::infinity();
   BangCoastBangProfile best_;
 };
@@ -96,7 +107,8 @@ BangCoastBangProfile minimum_time_profile(const BangCoastBangInput& raw_input) {
     const double first_acceleration = direction * input.max_acceleration;
     selector.consider(velocity_limit_candidate(input, first_acceleration));
     const double peak_squared = first_acceleration * input.displacement + 0.5 * (v0 * v0 + vT * vT);
-    const double peak_squared_slack = detail::kBangCoastBangRelativeSlack * input.max_velocity * input.max_velocity;
+    const double peak_squared_slack =
+        detail::kBangCoastBangRelativeSlack * (std::abs(first_acceleration * input.displacement) + 0.5 * (v0 * v0 + vT * vT));
     if (peak_squared < -peak_squared_slack) continue;
     const double peak = std::sqrt(std::max(peak_squared, 0.0));
     selector.consider(peak_candidate(input, first_acceleration, peak));

@@ -181,7 +181,7 @@ PhaseSynchronization synchronize_in_phase(const SegmentEnds& ends, const JointLi
   result.path_profile = minimum_time_profile({result.length, start_speed, end_speed, velocity_limit, acceleration_limit});
 
   const double duration = result.path_profile.duration();
-  const double negligible = 1e-12 * std::max(1.0, duration);
+  const double negligible = detail::negligible_piece_duration(duration);
   result.trajectory = Trajectory(static_cast<int>(result.direction.size()));
   for (int phase = 0; phase < 3; ++phase) {
     const double phase_duration = result.path_profile.phase_durations[phase];
