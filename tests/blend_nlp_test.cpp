@@ -222,6 +222,39 @@ TEST(BlendNlp, ShortBlendCornersAreOnlyThoseWithVeryShortBlends) {
   EXPECT_EQ(BlendNlp(bent, stop_at_every_corner_plan(bent)).short_blend_count(), 0);
 }
 
+// A short blend at its tolerance cap (e = x = cap, b = e / R: the deviation is the tolerance) is kept there by the
+// repair. The repair took the velocity change from cos_angle, whose rounding by an ulp is 2e-6 of 1 - cos at a turn
+// of 1e-5: it saw such a blend up to 1e-5 over the tolerance and slowed it down, which left the next segment's
+// ramps short of length (soak problem 1629 of seed 8 fell back on that).
+TEST(BlendNlp, RepairKeepsAShortBlendAtItsToleranceCap) {
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double largest_slowdown = 0.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const double offset = std::pow(10.0, -6.0 + 2.0 * unit(rng));  // the turn is about twice this
+    const Problem bent = make_problem({{0, 0}, {1, offset}, {2, 0}}, {1, 1}, {1, 1}, 0.01 * offset * offset);
+    const BlendNlp nlp(bent, stop_at_every_corner_plan(bent), 1e-3);
+    ASSERT_EQ(nlp.corner_kind(1), CornerKind::short_blend) << offset;
+    // Variables p_0 c_0 e_1 x_1 b_1 p_1 c_1; rows: segment 0 (0-2), x - e (3), R b - e (4), segment 1 (5-7).
+    std::vector<double> lower(nlp.variable_count()), upper(nlp.variable_count());
+    nlp.variable_bounds(lower, upper);
+    const double cap = upper[2];
+    ASSERT_LT(cap, 0.5 / nlp.speed_unit()) << "the tolerance, not the speed limit, bounds the corner";
+    std::vector<double> x = {cap, 1.0, cap, cap, 0.0, cap, 1.0}, rows(nlp.constraint_count());
+    nlp.constraints(x, rows);
+    const double at_zero = rows[4];
+    x[4] = 1.0;
+    nlp.constraints(x, rows);
+    x[4] = cap / (rows[4] - at_zero);  // b = e / R
+    const BlendedPlan plan = nlp.plan_from_variables(x);
+    const double slowdown = 1.0 - plan.corners[0].entry_speed / (cap * nlp.speed_unit());
+    largest_slowdown = std::max(largest_slowdown, std::abs(slowdown));
+    EXPECT_LT(std::abs(slowdown), 1e-9) << "offset " << offset;
+    EXPECT_EQ(plan_inconsistency(bent, plan), "") << "offset " << offset;
+  }
+  RecordProperty("largest_slowdown", std::to_string(largest_slowdown));
+}
+
 // Derivatives in the variables the solver sees (VariableScaledNlp: a short blend's speeds and duration are
 // orders of magnitude below the others, and finite differences at unscaled random points drown in rounding).
 TEST(BlendNlp, ShortBlendDerivativesMatchFiniteDifferencesAndItsStopPlanIsFeasible) {

@@ -179,5 +179,17 @@ TEST(BlendOpt, ConvergesOnSoakProblemsWithNearRepeatedWaypoints) {
   }
 }
 
+// Soak problem 1629 of seed 8 (combined: 3 joints, 42 waypoints, near-collinear corners, tolerance 6e-13): the first
+// run converged, but its repair slowed the short blends at their tolerance caps by up to 1.7e-6 (the velocity change
+// taken from cos_angle, see BlendNlp.RepairKeepsAShortBlendAtItsToleranceCap), which no segment could absorb, and the
+// full formulation ended in Restoration_Failed: a fallback of 20.7332 s (the warm start 21.1245 s).
+TEST(BlendOpt, ConvergesWhereTheRepairSlowedShortBlendsAtTheirToleranceCaps) {
+  SolveOptions options;
+  options.max_solve_time = 300.0;  // whatever the machine's load
+  const SolveResult result = solve(soak::draw_soak_problem(8, 1629).problem, "blend-opt", options);
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_LT(result.trajectory.duration(), 0.6 * 20.733203886029866);
+}
+
 }  // namespace
 }  // namespace toptraj

@@ -524,8 +524,10 @@ BlendedPlan BlendNlp::plan_from_variables(std::span<const double> x, double shri
       }
       duration = std::max(x[corner.duration], blend_minimum_duration(corner, entry, exit));
       if (entry == 0.0 && exit == 0.0) duration = 0.0;
-      const double deviation_ratio = corner.deviation_scale * (entry * entry + exit * exit - 2.0 * entry * exit * corner.cos_angle) *
-                                     duration * duration;
+      // The velocity change as the exact check takes it: from cos_angle, rounded to an ulp, its square at a
+      // near-collinear corner is a difference of nearly equal terms (2e-6 relative at a turn of 1e-5).
+      const double change = (exit * corner.outgoing - entry * corner.incoming).norm();
+      const double deviation_ratio = corner.deviation_scale * change * change * duration * duration;
       if (deviation_ratio > 1.0) {
         // Scaling speeds and duration by f scales the deviation by f^2 and keeps the accelerations.
         const double factor = std::pow(deviation_ratio, -0.25) * (1.0 - 1e-12);
