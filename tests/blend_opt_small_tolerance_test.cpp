@@ -191,5 +191,21 @@ TEST(BlendOpt, ConvergesWhereTheRepairSlowedShortBlendsAtTheirToleranceCaps) {
   EXPECT_LT(result.trajectory.duration(), 0.6 * 20.733203886029866);
 }
 
+// Soak problems of seed 8 (combined: one joint, turn-backs and near-repeated waypoints 1e-15 to 1e-9 of the length
+// unit apart) on which the restricted first run ended longer than the warm start and the full formulation could not
+// meet the length rows of the tiniest segments (their rounding is 4e-6 of the row): Ipopt stopped at an acceptable
+// point 1.7e-4 and 3.8e-6 off such a row, a fallback to its repaired last point. From there, with those segments
+// coasting, the run converges (docs/blend-opt.md, "Unresolvable length rows").
+TEST(BlendOpt, ConvergesWhereTheFullFormulationCannotResolveTinySegments) {
+  const std::vector<std::pair<std::int64_t, double>> fallbacks_before = {{2929, 28.178646608125216}, {3059, 12.014083579150167}};
+  SolveOptions options;
+  options.max_solve_time = 300.0;
+  for (const auto& [index, fallback_duration] : fallbacks_before) {
+    const SolveResult result = solve(soak::draw_soak_problem(8, index).problem, "blend-opt", options);
+    EXPECT_EQ(result.termination, Termination::success) << index << ": " << result.status;
+    EXPECT_LE(result.trajectory.duration(), fallback_duration * (1.0 + 1e-9)) << index;
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

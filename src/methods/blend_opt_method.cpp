@@ -139,9 +139,9 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   int restricted_parts = 0;  // the last attempt's CornerKind::short_blend corners and coasting segments
   // One solver run from `start`, a checked family member; `answer` receives the plan of its last checked point.
   auto attempt = [&](const CheckedPlan& start, bool rescale, double short_blend_duration, const SolveOptions& run_options,
-                     std::optional<CheckedPlan>* answer = nullptr) {
+                     std::optional<CheckedPlan>* answer = nullptr, const std::vector<char>& coasting = {}) {
     return run_nlp_method(start.checked, [&] {
-      auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration);
+      auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration, coasting);
       const BlendNlp& formulation = *blend;
       restricted_parts = formulation.short_blend_count() + formulation.coasting_segment_count();
       NlpMethodParts parts;
@@ -205,17 +205,39 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
     }
     return best;
   }
+  // The checked plans of the full formulation's last points (and `answer`, the first run's): the fallback's answer may be one.
+  std::optional<CheckedPlan> full_answer, unscaled_answer;
   if (restricted_parts > 0) {
     const SolveOptions rest = remaining_options();
     if (rest.max_solve_time <= 0.0) return best;
-    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest));
+    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest, &full_answer));
   }
-  if (best.termination != Termination::fallback || !rescaled) return best;
-  // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
-  // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
+  if (best.termination == Termination::fallback && rescaled) {
+    // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
+    // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
+    const SolveOptions rest = remaining_options();
+    if (rest.max_solve_time <= 0.0) return best;
+    best = shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest, &unscaled_answer));
+  }
+  if (best.termination != Termination::fallback) return best;
+  // A segment far shorter than its speeds' scale has a length row whose rounding exceeds the constraint tolerance,
+  // which no run can meet: when the fallback's answer is the repaired last point of a run, the NLP runs again from
+  // it with the segments whose rows it cannot resolve coasting (docs/blend-opt.md, "Unresolvable length rows").
+  const CheckedPlan* last = nullptr;
+  for (const std::optional<CheckedPlan>* candidate : {&answer, &full_answer, &unscaled_answer})
+    if (*candidate && (*candidate)->checked.duration == best.trajectory.duration()) last = &**candidate;
+  if (!last) return best;
+  const BlendNlp at_last(problem, last->plan);
+  const std::vector<char> unresolved = at_last.segments_unresolved_at(at_last.variables_from_plan(last->plan));
+  if (std::find(unresolved.begin(), unresolved.end(), 1) == unresolved.end()) return best;
   const SolveOptions rest = remaining_options();
   if (rest.max_solve_time <= 0.0) return best;
-  return shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest));
+  MethodOutcome continued = attempt(*last, true, 0.0, rest, nullptr, unresolved);
+  // From the checked answer it starts at, a converged run returns that answer or a shorter one (nlp_method.hpp).
+  if (continued.termination != Termination::success) return shorter_outcome(std::move(best), std::move(continued));
+  add_attempt_cost(continued.nlp, best.nlp);
+  continued.nlp.warm_start_duration = best.nlp.warm_start_duration;
+  return continued;
 }
 
 }  // namespace toptraj::detail

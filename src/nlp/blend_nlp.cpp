@@ -19,6 +19,9 @@ constexpr double kLargestSmallScale = 1e-4;
 constexpr double kSmallestVariableScale = 1e-12;
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
 constexpr double kVelocityChangeRoundingUlps = 8.0;
+// Ipopt's constraint tolerance (constr_viol_tol, nlp/ipopt/ipopt_backend.cpp): a length row whose rounding at a
+// point exceeds it cannot be met there (segments_unresolved_at()).
+constexpr double kResolvableLengthRow = 1e-10;
 
 double geometric_mean(const std::vector<double>& values) {
   double log_sum = 0.0;
@@ -35,7 +38,8 @@ std::vector<int> moving_joints_of(const Eigen::VectorXd& first, const Eigen::Vec
 
 }  // namespace
 
-BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration)
+BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration,
+                   const std::vector<char>& coasting)
     : problem_(problem), reference_(reference) {
   const int segment_count = problem.segment_count();
   if (segment_count < 1) throw std::invalid_argument("problem.waypoints: need at least 2 waypoints, got " +
@@ -140,8 +144,10 @@ BlendNlp::BlendNlp(const Problem& problem, const BlendedPlan& reference, double 
       segment.exit_share = Term{corners_[i].duration, 0.0};
     }
     segment.length = base_length / length_unit_;
+    const bool forced = static_cast<std::size_t>(i) < coasting.size() && coasting[i] != 0;
     segment.coasts_only = i > 0 && i + 1 < segment_count && corners_[i - 1].kind != CornerKind::stop &&
-                          corners_[i].kind != CornerKind::stop && segment.length < segment.speed_limit * short_blend_duration;
+                          corners_[i].kind != CornerKind::stop &&
+                          (forced || segment.length < segment.speed_limit * short_blend_duration);
   }
 
   // Constraint rows in path order.
@@ -185,6 +191,19 @@ int BlendNlp::short_blend_count() const {
 
 int BlendNlp::coasting_segment_count() const {
   return static_cast<int>(std::count_if(segments_.begin(), segments_.end(), [](const Segment& s) { return s.coasts_only; }));
+}
+
+std::vector<char> BlendNlp::segments_unresolved_at(std::span<const double> x) const {
+  const int segment_count = static_cast<int>(segments_.size());
+  std::vector<char> unresolved(segments_.size(), 0);
+  for (int i = 1; i + 1 < segment_count; ++i) {
+    const Segment& s = segments_[i];
+    if (corners_[i - 1].kind == CornerKind::stop || corners_[i].kind == CornerKind::stop) continue;
+    const double peak = x[s.peak], entry = value(s.entry_speed, x), exit = value(s.exit_speed, x);
+    const double terms = (2.0 * peak * peak + entry * entry + exit * exit) / (2.0 * s.acceleration_limit);
+    unresolved[i] = kEpsilon * terms > kResolvableLengthRow * s.length;
+  }
+  return unresolved;
 }
 
 double BlendNlp::corner_speed_limit(int k) const {

@@ -47,8 +47,10 @@ class BlendNlp final : public SparseNlp {
   /// speed lasts less than `short_blend_duration` (in time_unit(); 0: none) is a CornerKind::short_blend, and an
   /// interior segment between two corners that do not stop, shorter than its speed limit times that duration,
   /// coasts: entry = peak = exit, no ramps (its length row would otherwise be a difference of nearly equal
-  /// terms divided by its length). Throws std::invalid_argument on size mismatch.
-  BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration = 0.0);
+  /// terms divided by its length). Such a segment also coasts where `coasting[i]` is nonzero (segments_unresolved_at()).
+  /// Throws std::invalid_argument on size mismatch.
+  BlendNlp(const Problem& problem, const BlendedPlan& reference, double short_blend_duration = 0.0,
+           const std::vector<char>& coasting = {});
 
   int variable_count() const override { return variable_count_; }
   int constraint_count() const override { return constraint_count_; }
@@ -58,6 +60,11 @@ class BlendNlp final : public SparseNlp {
   CornerKind corner_kind(int waypoint) const { return corners_[waypoint - 1].kind; }
   int short_blend_count() const;
   int coasting_segment_count() const;
+  /// Per segment, nonzero where the segment could coast but its length row cannot be resolved at x: the row's
+  /// terms (2 p^2 + e^2 + x^2) / (2 A) over its length, times the unit roundoff, exceed the constraint tolerance
+  /// the solver must meet (kResolvableLengthRow), so neither its value nor one ulp of p, e or x is finer than that.
+  /// A segment that short changes its speed by at most about A L / p along it (docs/blend-opt.md).
+  std::vector<char> segments_unresolved_at(std::span<const double> x) const;
 
   /// Bounds of the variables and of the constraint values (infinite where unbounded).
   void variable_bounds(std::span<double> lower, std::span<double> upper) const override;
