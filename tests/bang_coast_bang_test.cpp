@@ -443,8 +443,9 @@ TEST(BangCoastBang, MotionsFarBelowTheLimitsScaleKeepTheirProfiles) {
       if (!std::isfinite(end)) continue;
       ASSERT_TRUE(profile_for_duration(input, end).has_value()) << context << " end T=" << end;
     }
-    if (durations.minimum > 0.0 && !durations.has_blocked_interval())
+    if (durations.minimum > 0.0 && !durations.has_blocked_interval()) {
       ASSERT_FALSE(profile_for_duration(input, 0.5 * durations.minimum).has_value()) << context;
+    }
   }
 }
 

@@ -86,6 +86,32 @@ TEST(TrajectoryCheck, DeviationAllowsTheRoundingOfHugeCoordinatesOnly) {
   EXPECT_NE(failure.find("max_deviation"), std::string::npos) << failure;
 }
 
+TEST(TrajectoryCheck, ContinuityAllowsTheRoundingOfTheTermsAPositionSumsOnly) {
+  // Soak problem 1489 of seed 8, one joint: 629 rad/s toward a goal 1 rad away, braked at 0.021 rad/s^2, goes
+  // out to P = v^2 / 2a = 9.4e6 rad and returns rest to rest (three pieces). Its breakpoint positions are held to
+  // ulps of 1e7 (1.9e-9 rad), above 1e-9 times the waypoints' scale: a jump of 8 ulps of P is rounding, 1e-6 rad
+  // is not.
+  const double v = 629.1351153842188, a = 0.02107259086306781, goal = 1.0;
+  const double out = v / a, far = v * v / (2.0 * a), back = std::sqrt((far - goal) / a);
+  auto overshoot = [&](double jump) {
+    Trajectory trajectory(1);
+    auto scalar = [](double x) { return (Eigen::VectorXd(1) << x).finished(); };
+    trajectory.append_piece(out, constant_acceleration_piece(scalar(0.0), scalar(v), scalar(-a)));
+    trajectory.append_piece(back, constant_acceleration_piece(scalar(far), scalar(0.0), scalar(-a)));
+    trajectory.append_piece(back, constant_acceleration_piece(scalar(far - 0.5 * a * back * back + jump), scalar(-a * back), scalar(a)));
+    return trajectory;
+  };
+  Problem problem = testing::make_problem({{0.0}, {goal}}, {v}, {a});
+  problem.start_velocity = (Eigen::VectorXd(1) << v).finished();
+  const double ulp = std::nextafter(far, 2.0 * far) - far;
+  const TrajectoryCheck rounded = check_trajectory(overshoot(8.0 * ulp), problem);
+  EXPECT_GE(rounded.max_position_terms, far);
+  EXPECT_GT(rounded.max_position_jump, 1e-9);  // beyond the waypoints' scale alone
+  EXPECT_TRUE(rounded.passes(problem)) << rounded.first_failure(problem);
+  const std::string failure = check_trajectory(overshoot(1e-6), problem).first_failure(problem);
+  EXPECT_NE(failure.find("position jump"), std::string::npos) << failure;
+}
+
 TEST(TrajectoryCheck, PathDeviationOfABlendIsItsDistanceFromBothLines) {
   // The blend above, cut at the corner's time 0.5 s: up to then it is y = t^2/2 <= 1/8 from the incoming line,
   // after it as far from the outgoing one; at 0.5 s it is (-1/8, 1/8), 1/8 from both.

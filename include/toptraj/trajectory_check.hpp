@@ -14,8 +14,8 @@ namespace toptraj {
 /// Allowances for rounding when a check is judged.
 struct CheckTolerances {
   double limit_ratio = 1e-9;  ///< a limit ratio may reach 1 + this
-  double continuity = 1e-9;   ///< relative position/velocity jump allowed at a breakpoint
-  double boundary = 1e-9;     ///< relative start/end state error allowed
+  double continuity = 1e-9;   ///< relative position/velocity jump allowed at a breakpoint (plus the terms' rounding)
+  double boundary = 1e-9;     ///< relative start/end state error allowed (plus the terms' rounding)
   double deviation = 1e-9;    ///< [rad] added to the problem's tolerance, with 4 ulps of the largest coordinate
 };
 
@@ -33,6 +33,11 @@ struct TrajectoryCheck {
   /// [rad/s^2] largest step at a breakpoint or at an end (from zero acceleration at the start, to zero at the
   /// end); a violation when the problem has a jerk limit, reported otherwise (bang-coast-bang profiles step by design)
   double max_acceleration_jump = 0.0;
+  /// [rad] Largest sum of the terms' magnitudes, sum_k |c_k| tau^k, of a position at the end of a piece (over
+  /// pieces and joints): the size of the numbers a breakpoint or end position is computed from. first_failure()
+  /// allows their rounding on top of the continuity and boundary allowances.
+  double max_position_terms = 0.0;
+  double max_velocity_terms = 0.0;      ///< [rad/s] the same for velocities, sum_k k |c_k| tau^(k-1)
   double start_position_error = 0.0;    ///< [rad] Euclidean
   double start_velocity_error = 0.0;    ///< [rad/s] Euclidean
   double end_position_error = 0.0;

@@ -264,6 +264,16 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
         }
       }
     }
+    for (int j = 0; j < joints; ++j) {
+      double position_terms = 0.0, velocity_terms = 0.0, power = 1.0;  // power = length^(k-1) in the loop
+      for (int k = 1; k < kCoefficientCount; ++k, power *= length) {
+        velocity_terms += k * std::abs(coefficients(j, k)) * power;
+        position_terms += std::abs(coefficients(j, k)) * power * length;
+      }
+      position_terms += std::abs(coefficients(j, 0));
+      check.max_position_terms = std::max(check.max_position_terms, finite ? position_terms : not_finite);
+      check.max_velocity_terms = std::max(check.max_velocity_terms, finite ? velocity_terms : not_finite);
+    }
     if (piece + 1 < trajectory.piece_count()) {
       const PieceCoefficients& next = trajectory.piece_coefficients(piece + 1);
       for (int j = 0; j < joints; ++j) {
@@ -305,6 +315,13 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
 std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTolerances& tolerances) const {
   const double position_scale = std::max(1.0, problem.waypoints.size() > 0 ? problem.waypoints.cwiseAbs().maxCoeff() : 0.0);
   const double velocity_scale = std::max(1.0, problem.limits.velocity.size() > 0 ? problem.limits.velocity.maxCoeff() : 0.0);
+  // Horner's rule computes a polynomial of degree d to within gamma_2d ~ d eps times the sum of its terms'
+  // magnitudes (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., 2002, eq. 5.3), and a jump or
+  // an end error compares two such values. On a trajectory that reaches 1e7 rad on its way (a 629 rad/s start
+  // braked at 0.02 rad/s^2) that is 2e-8 rad, above 1e-9 times the waypoints' scale; elsewhere it is negligible.
+  const double evaluation_rounding = 2.0 * kMaxPieceDegree * std::numeric_limits<double>::epsilon();
+  const double position_allowance = evaluation_rounding * max_position_terms;
+  const double velocity_allowance = evaluation_rounding * max_velocity_terms;
   const double ratio_limit = 1.0 + tolerances.limit_ratio;
   if (!(max_velocity_ratio <= ratio_limit))
     return describe(joint_label("max_velocity_ratio", worst_velocity_joint).c_str(), max_velocity_ratio, 1.0);
@@ -319,18 +336,22 @@ std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTo
       return describe("max_acceleration_jump (a jerk limit allows no acceleration step at a breakpoint or an end)",
                       max_acceleration_jump, allowed_step);
   }
-  if (!(max_position_jump <= tolerances.continuity * position_scale))
-    return describe("position jump at a breakpoint", max_position_jump, tolerances.continuity * position_scale);
-  if (!(max_velocity_jump <= tolerances.continuity * velocity_scale))
-    return describe("velocity jump at a breakpoint", max_velocity_jump, tolerances.continuity * velocity_scale);
-  if (!(start_position_error <= tolerances.boundary * position_scale))
-    return describe("start position error", start_position_error, tolerances.boundary * position_scale);
-  if (!(end_position_error <= tolerances.boundary * position_scale))
-    return describe("end position error", end_position_error, tolerances.boundary * position_scale);
-  if (!(start_velocity_error <= tolerances.boundary * velocity_scale))
-    return describe("start velocity error", start_velocity_error, tolerances.boundary * velocity_scale);
-  if (!(end_velocity_error <= tolerances.boundary * velocity_scale))
-    return describe("end velocity error", end_velocity_error, tolerances.boundary * velocity_scale);
+  const double allowed_position_jump = tolerances.continuity * position_scale + position_allowance;
+  const double allowed_velocity_jump = tolerances.continuity * velocity_scale + velocity_allowance;
+  const double allowed_position_error = tolerances.boundary * position_scale + position_allowance;
+  const double allowed_velocity_error = tolerances.boundary * velocity_scale + velocity_allowance;
+  if (!(max_position_jump <= allowed_position_jump))
+    return describe("position jump at a breakpoint", max_position_jump, allowed_position_jump);
+  if (!(max_velocity_jump <= allowed_velocity_jump))
+    return describe("velocity jump at a breakpoint", max_velocity_jump, allowed_velocity_jump);
+  if (!(start_position_error <= allowed_position_error))
+    return describe("start position error", start_position_error, allowed_position_error);
+  if (!(end_position_error <= allowed_position_error))
+    return describe("end position error", end_position_error, allowed_position_error);
+  if (!(start_velocity_error <= allowed_velocity_error))
+    return describe("start velocity error", start_velocity_error, allowed_velocity_error);
+  if (!(end_velocity_error <= allowed_velocity_error))
+    return describe("end velocity error", end_velocity_error, allowed_velocity_error);
   // A position of size S is held to an ulp of S (1.2e-7 rad at 5.6e8 rad), and so is its distance from a waypoint.
   const double deviation_rounding = 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
   if (!(max_deviation <= problem.tolerance + tolerances.deviation + deviation_rounding))

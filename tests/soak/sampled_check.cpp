@@ -23,6 +23,26 @@ double piece_derivative(const PieceCoefficients& coefficients, int joint, int or
   return value;
 }
 
+/// max over pieces and joints of sum_k |d^order/dtau^order of c_k tau^k| at the piece's end: the size of the
+/// numbers a breakpoint state is computed from, times `ulps` ulps.
+double terms_rounding(const Trajectory& trajectory, int order, double ulps) {
+  double largest = 0.0;
+  for (int piece = 0; piece < trajectory.piece_count(); ++piece) {
+    const double tau = trajectory.piece_duration(piece);
+    for (int j = 0; j < trajectory.joint_count(); ++j) {
+      double sum = 0.0;
+      for (int k = order; k <= kMaxPieceDegree; ++k) {
+        double term = std::abs(trajectory.piece_coefficients(piece)(j, k));
+        for (int m = 0; m < order; ++m) term *= static_cast<double>(k - m);
+        for (int m = order; m < k; ++m) term *= tau;
+        sum += term;
+      }
+      largest = std::max(largest, sum);
+    }
+  }
+  return ulps * std::numeric_limits<double>::epsilon() * largest;
+}
+
 struct Sample {
   double time = 0.0;  // [s] global
   int piece = 0;
@@ -41,6 +61,7 @@ class SampledTrajectory {
     }
   }
   const std::vector<Sample>& samples() const { return samples_; }
+  const Trajectory& trajectory() const { return trajectory_; }
   double derivative(const Sample& sample, int joint, int order) const {
     return piece_derivative(trajectory_.piece_coefficients(sample.piece), joint, order, sample.tau);
   }
@@ -95,8 +116,10 @@ std::string check_boundary(const SampledTrajectory& sampled, const Problem& prob
       (sampled.state(first, 1) - problem.start_velocity).norm(),
       (sampled.state(last, 1) - problem.end_velocity).norm()};
   const char* names[4] = {"start position error", "end position error", "start velocity error", "end velocity error"};
+  const double rounding[2] = {terms_rounding(sampled.trajectory(), 0, options.rounding_ulps),
+                              terms_rounding(sampled.trajectory(), 1, options.rounding_ulps)};
   for (int c = 0; c < 4; ++c) {
-    const double allowed = options.state_slack * (c < 2 ? position_scale : speed_scale);
+    const double allowed = options.state_slack * (c < 2 ? position_scale : speed_scale) + rounding[c < 2 ? 0 : 1];
     if (!(checks[c] <= allowed)) return describe(names[c], checks[c], allowed);
   }
   if (problem.limits.has_jerk()) {  // the acceleration starts and ends at zero
@@ -114,11 +137,13 @@ std::string check_continuity(const SampledTrajectory& sampled, const Problem& pr
                             std::max(1.0, problem.limits.acceleration.maxCoeff())};
   const int orders = problem.limits.has_jerk() ? 3 : 2;  // a jerk limit also forbids acceleration steps
   const char* names[3] = {"position jump", "velocity jump", "acceleration jump"};
+  double rounding[3];
+  for (int order = 0; order < 3; ++order) rounding[order] = terms_rounding(sampled.trajectory(), order, options.rounding_ulps);
   for (std::size_t s = 1; s < samples.size(); ++s) {
     if (samples[s].piece == samples[s - 1].piece) continue;
     for (int order = 0; order < orders; ++order) {
       const double jump = (sampled.state(samples[s], order) - sampled.state(samples[s - 1], order)).norm();
-      const double allowed = options.state_slack * scales[order];
+      const double allowed = options.state_slack * scales[order] + rounding[order];
       if (!(jump <= allowed)) return describe(names[order], jump, allowed) + " at t = " + std::to_string(samples[s].time);
     }
   }

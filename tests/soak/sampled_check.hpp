@@ -17,6 +17,9 @@ struct SampledCheckOptions {
   double limit_slack = 1e-9;      ///< a sampled |qd_j| / vmax_j, |qdd_j| / amax_j or |qddd_j| / jmax_j may reach 1 + this
   double state_slack = 1e-8;      ///< error allowed on boundary states and at breakpoints, relative to the largest
                                   ///< of 1 and the largest coordinate or velocity limit (as the exact check's)
+  /// also allowed there: this many ulps of the largest sum of |terms| a piece's state adds up to at its end (a
+  /// trajectory that reaches 1e7 rad cannot hold a breakpoint to 1e-8 rad; the exact check allows 10 ulps)
+  double rounding_ulps = 64.0;
   double deviation_slack = 1e-9;  ///< [rad] added to the tolerance (the exact check's allowance)
 };
 
