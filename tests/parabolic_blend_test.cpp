@@ -441,6 +441,19 @@ TEST(ParabolicBlend, RampedDurationFallsAsTheToleranceGrows) {
   }
 }
 
+TEST(ParabolicBlend, RampsFitTheirLineToRoundingSoThePiecesMeet) {
+  // Soak problem 11319 of seed 8: an end velocity of 7.4 rad/s at 0.01 rad/s^2 makes the end blend 720 s long and
+  // the line before it 2.7e3 rad. A segment used to fit when its ramps exceeded the line by 1e-12 of its length;
+  // the built ramps then overlapped by that much and the trajectory jumped 1.3e-9 rad at their breakpoint.
+  Problem problem = testing::make_problem({{0.0033885720872369202, -0.003926385172273207}, {0.0033658953062189034, -0.003524804492733385}},
+                                          {5.27552476259356, 7.399565631428045}, {0.010645286352132164, 0.010241159740616033},
+                                          5.855082928917014e-13);
+  problem.end_velocity = (Eigen::VectorXd(2) << -0.37951713919825236, 7.399565631428045).finished();
+  const SolveResult result = solve(problem, "blend");
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_LE(result.check.max_position_jump, 1e-9);
+}
+
 TEST(ParabolicBlend, RejectsBadInputNamingTheField) {
   Problem problem = make_problem({{0, 0}, {1, 0}, {1, 1}}, {1, 1}, {1, 1}, 0.05);
   for (const SegmentSpeeds speeds : kBothVariants) {

@@ -17,8 +17,10 @@ namespace {
 
 // Two unit directions closer than this are one line: the corner is passed at speed with no blend.
 constexpr double kCollinearDirectionGap = 1e-12;
-// A segment fits when what it must hold exceeds its length by no more than this share of it (rounding); a corner's
-// cut fits when it exceeds the tolerance by no more than this share of it.
+// A segment fits when what it must hold exceeds its length by no more than this share of it: rounding only, since
+// the excess is where the built trajectory's ramps overlap (at 1e-12, 1.4e-7 rad jumps on 1.4e5-rad lines).
+constexpr double kSegmentFitAllowance = 8.0 * std::numeric_limits<double>::epsilon();
+// A corner's cut fits when it exceeds the tolerance by no more than this share of it.
 constexpr double kFitAllowance = 1e-12;
 // Bound on the sweeps that lower corner speeds; a plan still not fitting then stops at the offending corners.
 constexpr int kMaxSweeps = 200;
@@ -174,7 +176,7 @@ class CornerSpeedSweep {
     return room.start_share * in + room.end_share * out + room.ramp * std::abs(out - in);
   }
 
-  bool fits(int i) const { return need(i) <= rooms_[i].length * (1.0 + kFitAllowance); }
+  bool fits(int i) const { return need(i) <= rooms_[i].length * (1.0 + kSegmentFitAllowance); }
 
   /// Lowers the faster side first (down to the slower one), then both together: need is piecewise linear.
   void lower(int i) {
@@ -360,7 +362,7 @@ class ConstantSpeedSweep {
 
   bool fits(int segment, double candidate) const {
     const double length = std::max(0.0, lines_[segment].length);
-    return need(segment, candidate) <= length + kFitAllowance * std::max(1.0, length);
+    return need(segment, candidate) <= length + kSegmentFitAllowance * std::max(1.0, length);
   }
   bool fits(int segment) const { return fits(segment, speed(segment)); }
   bool cut_fits(int corner) const {
