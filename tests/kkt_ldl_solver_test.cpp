@@ -13,6 +13,10 @@
 #include "nlp/ipopt/kkt_ldl_solver.hpp"
 #include "test_support.hpp"
 
+extern "C" {
+#include <ldl.h>
+}
+
 namespace toptraj::detail {
 namespace {
 
@@ -325,6 +329,85 @@ TEST(KktLdlSolver, AlternatingDelayedRowsAndInterleavedSystemsGiveFreshSessionsF
     for (int i = 0; i < other.n; ++i) ASSERT_EQ(interleaved.solve(rhs)[i], (*other_solution)[i]) << "round " << round;
   }
   EXPECT_LT((plain.dense() * *plain_solution - rhs).norm(), 1e-8 * plain.dense().norm());
+}
+
+// SuiteSparse's own LDL (ldl_symbolic, ldl_numeric and its solves) on the matrix permuted by the session's
+// ordering (IW after its 4-integer header), entries placed in the order given as the session places them: the
+// solution, or nothing when ldl_numeric meets a zero pivot.
+std::optional<Eigen::VectorXd> suitesparse_solution(const Triplets& matrix, const std::vector<int>& iw,
+                                                    const Eigen::VectorXd& rhs, int& negative_pivots) {
+  const int n = matrix.n;
+  std::vector<int> order(iw.begin() + 4, iw.begin() + 4 + n), inverse(n);
+  for (int k = 0; k < n; ++k) inverse[order[k]] = k;
+  std::vector<int> columns(n + 1, 0), next(n), rows(matrix.values.size());
+  std::vector<double> values(matrix.values.size());
+  for (std::size_t e = 0; e < matrix.values.size(); ++e)
+    ++columns[1 + std::max(inverse[matrix.rows[e] - 1], inverse[matrix.columns[e] - 1])];
+  for (int j = 0; j < n; ++j) columns[j + 1] += columns[j];
+  std::copy(columns.begin(), columns.end() - 1, next.begin());
+  for (std::size_t e = 0; e < matrix.values.size(); ++e) {
+    const int i = inverse[matrix.rows[e] - 1], j = inverse[matrix.columns[e] - 1];
+    const int slot = next[std::max(i, j)]++;
+    rows[slot] = std::min(i, j);
+    values[slot] = matrix.values[e];
+  }
+  std::vector<int> factor_columns(n + 1), parents(n), counts(n), factor_rows, pattern(n), flags(n);
+  ldl_symbolic(n, columns.data(), rows.data(), factor_columns.data(), parents.data(), counts.data(), flags.data(),
+               nullptr, nullptr);
+  factor_rows.resize(std::max(1, factor_columns[n]));
+  std::vector<double> factor_values(factor_rows.size()), pivots(n), work(n);
+  if (ldl_numeric(n, columns.data(), rows.data(), values.data(), factor_columns.data(), parents.data(), counts.data(),
+                  factor_rows.data(), factor_values.data(), pivots.data(), work.data(), pattern.data(), flags.data(),
+                  nullptr, nullptr) < n)
+    return std::nullopt;
+  negative_pivots = 0;
+  for (double pivot : pivots) negative_pivots += pivot < 0.0;
+  Eigen::VectorXd solution = rhs;
+  ldl_perm(n, work.data(), solution.data(), order.data());
+  ldl_lsolve(n, work.data(), factor_columns.data(), factor_rows.data(), factor_values.data());
+  ldl_dsolve(n, work.data(), pivots.data());
+  ldl_ltsolve(n, work.data(), factor_columns.data(), factor_rows.data(), factor_values.data());
+  ldl_permt(n, solution.data(), work.data(), order.data());
+  return solution;
+}
+
+TEST(KktLdlSolver, FactorsAreSuiteSparseLdlsBitForBit) {
+  // The factorization reads each row's pattern from its analysis instead of tracing it through the elimination
+  // tree again; its operations and their order are ldl_numeric's, so every solution and every zero pivot must be
+  // the same. Random indefinite systems, with and without zero diagonals, refactorized with new values.
+  std::mt19937_64 rng(20261221);
+  int compared = 0, singular = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int variables = 2 + static_cast<int>(rng() % 40);
+    const int constraints = 1 + static_cast<int>(rng() % variables);
+    Triplets matrix = random_kkt(rng, variables, constraints, trial % 3 == 0, trial % 4 == 0, 8.0);
+    const KktConstraintRowsHint hint(constraints);
+    Ma27Session session;
+    ASSERT_EQ(session.analyse(matrix), 0);
+    for (int round = 0; round < 3; ++round) {
+      if (round > 0)
+        for (double& value : matrix.values) value *= std::uniform_real_distribution<double>(0.5, 2.0)(rng);
+      const int flag = session.factorize(matrix);
+      ASSERT_TRUE(flag == 0 || flag == 3) << "flag " << flag;
+      Eigen::VectorXd rhs(matrix.n);
+      for (int i = 0; i < matrix.n; ++i) rhs[i] = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+      int negative_pivots = -1;
+      const std::optional<Eigen::VectorXd> expected = suitesparse_solution(matrix, session.iw, rhs, negative_pivots);
+      ASSERT_EQ(flag == 0, expected.has_value()) << "trial " << trial << ", round " << round;
+      if (flag != 0) {
+        ++singular;
+        continue;
+      }
+      EXPECT_EQ(session.info[14], negative_pivots);
+      const Eigen::VectorXd solution = session.solve(rhs);
+      for (int i = 0; i < matrix.n; ++i)
+        ASSERT_EQ(solution[i], (*expected)[i]) << "trial " << trial << ", round " << round << ", row " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 400);  // 540 for this seed, and 360 singular in both
+  EXPECT_GT(singular, 0);
+  std::printf("compared %d factorizations bit for bit, %d singular in both\n", compared, singular);
 }
 
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {

@@ -37,8 +37,9 @@ constexpr double kDefaultPivotThreshold = 0.1;  // CNTL(1); accepted and not use
 
 // Where the analysis and the factor live in the caller's arrays: n rows, nz entries given, factor_nonzeros
 // below the diagonal of L.
-// IW: a header (the solve is given neither nz nor the factor's size), the ordering, L's pattern, the permuted
-// matrix's pattern and the slot of each given entry in it, the elimination tree, L's column counts, work space.
+// IW: a header (the solve is given neither nz nor the factor's size), then the analysis (fixed for one ordering):
+// the ordering, L's column pointers and row indices, each row's pattern in the order the factorization visits it
+// (numeric_factor()), the permuted matrix's pattern and the slot of each given entry in it; then work space.
 // A: the caller's values (kept, as MA27 keeps them: Ipopt copies them when it enlarges A), L, D, the permuted
 // values, work space.
 struct FactorLayout {
@@ -50,15 +51,14 @@ struct FactorLayout {
   std::int64_t permutation() const { return header_size; }
   std::int64_t factor_columns() const { return permutation() + n; }
   std::int64_t factor_rows() const { return factor_columns() + n + 1; }
-  std::int64_t matrix_columns() const { return factor_rows() + factor_nonzeros; }
+  std::int64_t row_pattern_starts() const { return factor_rows() + factor_nonzeros; }
+  std::int64_t row_patterns() const { return row_pattern_starts() + n + 1; }
+  std::int64_t matrix_columns() const { return row_patterns() + factor_nonzeros; }
   std::int64_t matrix_rows() const { return matrix_columns() + n + 1; }
   std::int64_t entry_slots() const { return matrix_rows() + nz; }
-  std::int64_t parents() const { return entry_slots() + nz; }
-  std::int64_t column_counts() const { return parents() + n; }
-  std::int64_t pattern_workspace() const { return column_counts() + n; }
-  std::int64_t flag_workspace() const { return pattern_workspace() + n; }
-  std::int64_t count_workspace() const { return flag_workspace() + n; }
-  std::int64_t integer_size() const { return count_workspace() + n; }
+  std::int64_t analysis_end() const { return entry_slots() + nz; }
+  std::int64_t next_slots() const { return analysis_end(); }
+  std::int64_t integer_size() const { return next_slots() + n; }
 
   std::int64_t factor_values() const { return nz; }
   std::int64_t pivots() const { return factor_values() + factor_nonzeros; }
@@ -184,23 +184,39 @@ std::vector<char> zero_diagonal_rows(int n, int nz, const int* rows, const int* 
   return delayed;
 }
 
-// The analysis of the ordering `order` into IW (sizes checked by the caller): the ordering, the permuted
-// pattern, the elimination tree and L's column pointers.
-void analyse_into(int n, int nz, const int* rows, const int* columns, const int* order, const FactorLayout& layout,
-                  int* iw) {
-  int* inverse_order = iw + layout.pattern_workspace();
-  for (int k = 0; k < n; ++k) inverse_order[order[k]] = k;
-  std::copy(order, order + n, iw + layout.permutation());
-  int* matrix_columns = iw + layout.matrix_columns();
-  int* matrix_rows = iw + layout.matrix_rows();
-  permuted_upper_pattern(n, nz, rows, columns, inverse_order, matrix_columns, matrix_rows, iw + layout.entry_slots(),
-                         iw + layout.count_workspace());
-  ldl_symbolic(n, matrix_columns, matrix_rows, iw + layout.factor_columns(), iw + layout.parents(),
-               iw + layout.column_counts(), iw + layout.flag_workspace(), nullptr, nullptr);
+// The rows of L's row k (k = 0 .. n-1), each in the order in which an up-looking factorization visits them
+// (Davis, "Algorithm 849: A concise sparse Cholesky factorization package", 2005, whose ldl_numeric() does so):
+// for each entry (i, k) of the permuted matrix's column k, in storage order, the path from i up the
+// elimination tree to the first row already visited for row k, leaf first; a path found later goes before the
+// paths found earlier (a stack), which makes the order topological. Row k's pattern goes to
+// patterns[pattern_starts[k] ..], and L's row indices by columns (ascending) to factor_rows.
+void factor_row_patterns(int n, const int* matrix_columns, const int* matrix_rows, const int* parents,
+                         const int* factor_columns, int* factor_rows, int* pattern_starts, int* patterns) {
+  std::vector<int> visited(static_cast<std::size_t>(n), -1), path(static_cast<std::size_t>(n)),
+      stack(static_cast<std::size_t>(n)), next_slot(factor_columns, factor_columns + n);
+  int written = 0;
+  for (int k = 0; k < n; ++k) {
+    pattern_starts[k] = written;
+    visited[k] = k;
+    int top = n;
+    for (int p = matrix_columns[k]; p < matrix_columns[k + 1]; ++p) {
+      int length = 0;
+      for (int i = matrix_rows[p]; visited[i] != k; i = parents[i]) {
+        path[length++] = i;
+        visited[i] = k;
+      }
+      while (length > 0) stack[--top] = path[--length];
+    }
+    for (; top < n; ++top) {
+      patterns[written++] = stack[top];
+      factor_rows[next_slot[stack[top]]++] = k;
+    }
+  }
+  pattern_starts[n] = written;
 }
 
-// The analysis of one system for one set of delayed rows: IW's analysis part as analyse_into() writes it for
-// FactorLayout{n, nz, 0} (which puts L's rows nowhere) up to its work space, and the nonzeros below L's diagonal.
+// The analysis of one system for one set of delayed rows: IW's analysis part (FactorLayout from permutation()
+// to analysis_end()) and the nonzeros below L's diagonal.
 struct Analysis {
   int system = 0;  // KeepLayout::system()
   std::vector<char> delayed;
@@ -208,24 +224,68 @@ struct Analysis {
   std::vector<int> iw;
 };
 
-// The analysis of the ordering `order` (the symbolic analysis on scratch space).
+// The analysis of the ordering `order`: the permuted pattern, the elimination tree and L's column counts
+// (SuiteSparse's ldl_symbolic), L's row indices and row patterns.
 Analysis analysis_of(int n, int nz, const int* rows, const int* columns, const int* order) {
-  const FactorLayout layout{n, nz, 0};
+  const auto size = static_cast<std::size_t>(n);
+  std::vector<int> inverse_order(size), counts(size), matrix_columns(size + 1), matrix_rows(static_cast<std::size_t>(nz)),
+      entry_slots(static_cast<std::size_t>(nz));
+  for (int k = 0; k < n; ++k) inverse_order[order[k]] = k;
+  permuted_upper_pattern(n, nz, rows, columns, inverse_order.data(), matrix_columns.data(), matrix_rows.data(),
+                         entry_slots.data(), counts.data());
+  std::vector<int> factor_columns(size + 1), parents(size), column_counts(size), flags(size);
+  ldl_symbolic(n, matrix_columns.data(), matrix_rows.data(), factor_columns.data(), parents.data(), column_counts.data(),
+               flags.data(), nullptr, nullptr);
   Analysis analysis;
-  analysis.iw.resize(static_cast<std::size_t>(layout.integer_size()));
-  analyse_into(n, nz, rows, columns, order, layout, analysis.iw.data());
-  analysis.factor_nonzeros = analysis.iw[layout.factor_columns() + n];
-  analysis.iw.resize(static_cast<std::size_t>(layout.pattern_workspace()));
+  analysis.factor_nonzeros = factor_columns[size];
+  const FactorLayout layout{n, nz, analysis.factor_nonzeros};
+  analysis.iw.resize(static_cast<std::size_t>(layout.analysis_end() - layout.permutation()));
+  const auto at = [&](std::int64_t offset) { return analysis.iw.data() + (offset - layout.permutation()); };
+  std::copy(order, order + n, at(layout.permutation()));
+  std::copy(factor_columns.begin(), factor_columns.end(), at(layout.factor_columns()));
+  std::copy(matrix_columns.begin(), matrix_columns.end(), at(layout.matrix_columns()));
+  std::copy(matrix_rows.begin(), matrix_rows.end(), at(layout.matrix_rows()));
+  std::copy(entry_slots.begin(), entry_slots.end(), at(layout.entry_slots()));
+  factor_row_patterns(n, matrix_columns.data(), matrix_rows.data(), parents.data(), factor_columns.data(),
+                      at(layout.factor_rows()), at(layout.row_pattern_starts()), at(layout.row_patterns()));
   return analysis;
 }
 
 // Copies `analysis` into IW laid out for its factor (the caller checked the size).
 void copy_into(const Analysis& analysis, const FactorLayout& layout, int* iw) {
-  const FactorLayout without_factor{layout.n, layout.nz, 0};
-  const int* from = analysis.iw.data();
-  std::copy(from + layout.permutation(), from + layout.factor_rows(), iw + layout.permutation());
-  std::copy(from + without_factor.matrix_columns(), from + without_factor.pattern_workspace(),
-            iw + layout.matrix_columns());
+  std::copy(analysis.iw.begin(), analysis.iw.end(), iw + layout.permutation());
+}
+
+// P A P' = L D L' of the permuted matrix (upper triangle by columns, duplicates summed), row by row: the operations
+// of SuiteSparse's ldl_numeric() in its order, so the same factor bit for bit, with each row's pattern read from
+// the analysis (factor_row_patterns()) instead of traced through the elimination tree again. Row k solves
+// L(0:k-1, 0:k-1) y = A(0:k-1, k) for L(k, :) = y' / D and D(k) = A(k, k) - L(k, :) y. `row_values` (n) is work
+// space that a factorization leaves zero where it reads it; `next_slots` (n) work space. Returns the first row
+// whose pivot is zero, or n. Not inlined into factorize(): inlined, factorize() took 319 M instead of 303 M
+// instructions in all (callgrind, trapezoid-opt's 1,000-waypoint walk).
+[[gnu::noinline]] int numeric_factor(int n, const int* matrix_columns, const int* matrix_rows, const double* matrix_values,
+                   const int* factor_columns, const int* factor_rows, const int* pattern_starts, const int* patterns,
+                   double* factor_values, double* pivots, double* row_values, int* next_slots) {
+  std::copy(factor_columns, factor_columns + n, next_slots);
+  for (int k = 0; k < n; ++k) {
+    row_values[k] = 0.0;
+    for (int p = matrix_columns[k]; p < matrix_columns[k + 1]; ++p) row_values[matrix_rows[p]] += matrix_values[p];
+    double pivot = row_values[k];
+    row_values[k] = 0.0;
+    for (int t = pattern_starts[k]; t < pattern_starts[k + 1]; ++t) {
+      const int i = patterns[t];
+      const double y = row_values[i];
+      row_values[i] = 0.0;
+      const int slot = next_slots[i]++;
+      for (int p = factor_columns[i]; p < slot; ++p) row_values[factor_rows[p]] -= factor_values[p] * y;
+      const double multiplier = y / pivots[i];
+      pivot -= multiplier * y;
+      factor_values[slot] = multiplier;
+    }
+    pivots[k] = pivot;
+    if (pivot == 0.0) return k;
+  }
+  return n;
 }
 
 // The analyses last computed on this thread, most recent last. Ipopt's regularization fills and empties the zero
@@ -380,15 +440,12 @@ void factorize(int* n_in, int* nz_in, const int* rows, const int* columns, doubl
   const int* entry_slots = iw + layout.entry_slots();
   double* matrix_values = a + layout.matrix_values();
   for (int k = 0; k < nz; ++k) matrix_values[entry_slots[k]] = a[k];
-  // LDL overwrites the column counts it is given (it counts again as it goes): give it a copy.
-  int* running_counts = iw + layout.count_workspace();
-  std::copy(iw + layout.column_counts(), iw + layout.column_counts() + n, running_counts);
   double* pivots = a + layout.pivots();
   const int nonzero_pivots =
-      ldl_numeric(n, iw + layout.matrix_columns(), iw + layout.matrix_rows(), matrix_values,
-                  iw + layout.factor_columns(), iw + layout.parents(), running_counts, iw + layout.factor_rows(),
-                  a + layout.factor_values(), pivots, a + layout.value_workspace(), iw + layout.pattern_workspace(),
-                  iw + layout.flag_workspace(), nullptr, nullptr);
+      numeric_factor(n, iw + layout.matrix_columns(), iw + layout.matrix_rows(), matrix_values,
+                     iw + layout.factor_columns(), iw + layout.factor_rows(), iw + layout.row_pattern_starts(),
+                     iw + layout.row_patterns(), a + layout.factor_values(), pivots, a + layout.value_workspace(),
+                     iw + layout.next_slots());
   if (nonzero_pivots < n) {
     info[0] = kRankDeficient;
     info[1] = nonzero_pivots;

@@ -6,8 +6,9 @@
 // is made for large fronts; on these banded systems (a few hundred to a few hundred thousand rows, fronts of
 // ten to thirty) its fixed cost per factorization is most of an iteration's time. kkt_ldl_solver.cpp
 // implements MA27's calling convention (HSL's MA27 specification: analyse, factorize, solve; INFO(15) the
-// number of negative pivots, which Ipopt's inertia correction reads) with SuiteSparse's CAMD ordering and LDL
-// factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so any
+// number of negative pivots, which Ipopt's inertia correction reads) with SuiteSparse's AMD ordering and LDL's
+// symbolic analysis and solves; the numeric factorization is LDL's (the same operations in the same order) with
+// each row's pattern kept from the analysis instead of traced again on every factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so any
 // number of systems may be factorized at once; its only state of its own is a per-thread cache of the last few
 // analyses (an ordering and symbolic factorization for one system and one set of delayed rows, below).
 //
