@@ -474,12 +474,23 @@ void solve(int*, double* a, int*, int* iw, int*, double* work, int*, double* rhs
   int* order = iw + layout.permutation();
   int* factor_columns = iw + layout.factor_columns();
   int* factor_rows = iw + layout.factor_rows();
-  double* factor_values = a + layout.factor_values();
-  ldl_perm(n, work, rhs, order);
-  ldl_lsolve(n, work, factor_columns, factor_rows, factor_values);
-  ldl_dsolve(n, work, a + layout.pivots());
-  ldl_ltsolve(n, work, factor_columns, factor_rows, factor_values);
-  ldl_permt(n, rhs, work, order);
+  const double* factor_values = a + layout.factor_values();
+  const double* pivots = a + layout.pivots();
+  // SuiteSparse's ldl_perm, ldl_lsolve, ldl_dsolve, ldl_ltsolve and ldl_permt in two passes: the same operations
+  // on each value in the same order (a value is divided by its pivot once L's columns before it have been
+  // applied, and written back once L' has), so the same solution bit for bit.
+  for (int k = 0; k < n; ++k) work[k] = rhs[order[k]];
+  for (int j = 0; j < n; ++j) {
+    const double x = work[j];
+    for (int p = factor_columns[j]; p < factor_columns[j + 1]; ++p) work[factor_rows[p]] -= factor_values[p] * x;
+    work[j] = x / pivots[j];
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    double x = work[j];
+    for (int p = factor_columns[j]; p < factor_columns[j + 1]; ++p) x -= factor_values[p] * work[factor_rows[p]];
+    work[j] = x;
+    rhs[order[j]] = x;
+  }
 }
 
 }  // namespace kkt_ldl_ma27
