@@ -166,22 +166,74 @@ void permuted_upper_pattern(int n, int nz, const int* rows, const int* columns, 
   }
 }
 
-// The rows not to pivot on before a neighbour: Ipopt's constraint rows (KktConstraintRowsHint), whose diagonal
-// is zero or a tiny regularization, and every row whose diagonal is zero (a variable that enters the
-// Lagrangian linearly and has no bounds). Without values (at the analysis): the constraint rows only.
-// Delaying rows with a small but nonzero diagonal as well (up to 1e-8 or 1e-12 of the row's largest entry)
-// was measured to cost iterations: blend-opt's 1,000-waypoint walk 17 -> 29 or 21.
-std::vector<char> zero_diagonal_rows(int n, int nz, const int* rows, const int* columns, const double* values) {
-  std::vector<char> delayed(static_cast<std::size_t>(n), 0);
-  if (constraint_rows_hint > 0 && constraint_rows_hint < n)
-    std::fill(delayed.end() - constraint_rows_hint, delayed.end(), 1);
-  if (values == nullptr) return delayed;
-  std::vector<double> diagonal(static_cast<std::size_t>(n), 0.0);
+// The given entries that lie on the diagonal of the rows that are not constraint rows (KktConstraintRowsHint:
+// those are delayed whatever their diagonal), per system (KeepLayout::system()): a factorization sums only these
+// to find the zero diagonals instead of reading every entry (MA27's factorization gets the rows and columns of its
+// analysis). Cached per thread for the last few systems, like the analyses below, and emptied with them.
+struct DiagonalEntries {
+  int system = 0;
+  int constraint_rows = 0;        // the hint they were found under: used only under the same one
+  std::vector<int> rows, entries;  // the row (from 0) and the index k of each such entry, in the order given
+};
+constexpr std::size_t kCachedDiagonalEntries = 4;
+thread_local std::vector<DiagonalEntries> recent_diagonal_entries;
+
+// The number of rows that are not constraint rows under the current hint.
+int unhinted_rows(int n) { return constraint_rows_hint > 0 && constraint_rows_hint < n ? n - constraint_rows_hint : n; }
+
+void remember_diagonal_entries(int system, int n, int nz, const int* rows, const int* columns) {
+  DiagonalEntries diagonal{system, constraint_rows_hint, {}, {}};
+  const int checked_rows = unhinted_rows(n);
   for (int k = 0; k < nz; ++k)
-    if (rows[k] == columns[k]) diagonal[rows[k] - 1] += values[k];
-  for (int i = 0; i < n; ++i)
-    if (diagonal[i] == 0.0) delayed[i] = 1;
-  return delayed;
+    if (rows[k] == columns[k] && rows[k] <= checked_rows) {
+      diagonal.rows.push_back(rows[k] - 1);
+      diagonal.entries.push_back(k);
+    }
+  if (recent_diagonal_entries.size() >= kCachedDiagonalEntries)
+    recent_diagonal_entries.erase(recent_diagonal_entries.begin());
+  recent_diagonal_entries.push_back(std::move(diagonal));
+}
+
+// The diagonal entries of the system numbered `system` under the current hint, or null when they are not cached.
+const DiagonalEntries* diagonal_entries_of(int system) {
+  if (system == 0) return nullptr;
+  for (const DiagonalEntries& diagonal : recent_diagonal_entries)
+    if (diagonal.system == system && diagonal.constraint_rows == constraint_rows_hint) return &diagonal;
+  return nullptr;
+}
+
+// factorize()'s delayed rows (n flags) and zero_diagonal_rows()'s sums (n), kept between factorizations on this
+// thread and freed with the cached analyses.
+thread_local std::vector<char> delayed_flags;
+thread_local std::vector<double> diagonal_sums;
+
+// The rows not to pivot on before a neighbour, as flags in `delayed` (n): Ipopt's constraint rows
+// (KktConstraintRowsHint), whose diagonal is zero or a tiny regularization, and every row whose diagonal is zero
+// (a variable that enters the Lagrangian linearly and has no bounds). Without values (at the analysis): the
+// constraint rows only. With `diagonal` (diagonal_entries_of()), only its entries are read, in the order given:
+// the same sums for the rows it covers, and the others are constraint rows. Delaying rows with a small but nonzero
+// diagonal as well (up to 1e-8 or 1e-12 of the row's largest entry) was measured to cost iterations: blend-opt's
+// 1,000-waypoint walk 17 -> 29 or 21.
+void zero_diagonal_rows(int n, int nz, const int* rows, const int* columns, const double* values,
+                        const DiagonalEntries* diagonal, std::vector<char>& delayed) {
+  const int checked_rows = unhinted_rows(n);
+  delayed.assign(static_cast<std::size_t>(n), 0);
+  std::fill(delayed.begin() + checked_rows, delayed.end(), 1);
+  if (values == nullptr) return;
+  diagonal_sums.assign(static_cast<std::size_t>(n), 0.0);
+  double* sums = diagonal_sums.data();
+  if (diagonal != nullptr) {
+    const int* entry_rows = diagonal->rows.data();
+    const int* entries = diagonal->entries.data();
+    const std::size_t count = diagonal->entries.size();
+    for (std::size_t e = 0; e < count; ++e) sums[entry_rows[e]] += values[entries[e]];
+  } else {
+    for (int k = 0; k < nz; ++k)
+      if (rows[k] == columns[k]) sums[rows[k] - 1] += values[k];
+  }
+  char* flags = delayed.data();
+  for (int i = 0; i < checked_rows; ++i)
+    if (sums[i] == 0.0) flags[i] = 1;
 }
 
 // The rows of L's row k (k = 0 .. n-1), each in the order in which an up-looking factorization visits them
@@ -260,12 +312,14 @@ void copy_into(const Analysis& analysis, const FactorLayout& layout, int* iw) {
 // of SuiteSparse's ldl_numeric() in its order, so the same factor bit for bit, with each row's pattern read from
 // the analysis (factor_row_patterns()) instead of traced through the elimination tree again. Row k solves
 // L(0:k-1, 0:k-1) y = A(0:k-1, k) for L(k, :) = y' / D and D(k) = A(k, k) - L(k, :) y. `row_values` (n) is work
-// space that a factorization leaves zero where it reads it; `next_slots` (n) work space. Returns the first row
-// whose pivot is zero, or n. Not inlined into factorize(): inlined, factorize() took 319 M instead of 303 M
-// instructions in all (callgrind, trapezoid-opt's 1,000-waypoint walk).
+// space that a factorization leaves zero where it reads it; `next_slots` (n) work space. Not inlined into
+// factorize(): inlined, factorize() took 319 M instead of 303 M instructions in all (callgrind, trapezoid-opt's
+// 1,000-waypoint walk).
+// Returns the first row whose pivot is zero (the factorization stops there), or n.
 [[gnu::noinline]] int numeric_factor(int n, const int* matrix_columns, const int* matrix_rows, const double* matrix_values,
-                   const int* factor_columns, const int* factor_rows, const int* pattern_starts, const int* patterns,
-                   double* factor_values, double* pivots, double* row_values, int* next_slots) {
+                                     const int* factor_columns, const int* factor_rows, const int* pattern_starts,
+                                     const int* patterns, double* factor_values, double* pivots, double* row_values,
+                                     int* next_slots) {
   std::copy(factor_columns, factor_columns + n, next_slots);
   for (int k = 0; k < n; ++k) {
     row_values[k] = 0.0;
@@ -374,7 +428,9 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
       return;
     }
     kept.set_system(next_system_number());
-    const std::vector<char> delayed = zero_diagonal_rows(n, nz, rows, columns, nullptr);
+    remember_diagonal_entries(kept.system(), n, nz, rows, columns);
+    std::vector<char> delayed;
+    zero_diagonal_rows(n, nz, rows, columns, nullptr, nullptr, delayed);
     const Analysis& analysis =
         analysis_for(n, nz, rows, columns, kept.fill_reducing_order(), kept.system(), delayed, &pattern);
     const FactorLayout layout{n, nz, analysis.factor_nonzeros};
@@ -402,7 +458,8 @@ void factorize(int* n_in, int* nz_in, const int* rows, const int* columns, doubl
   const KeepLayout kept{keep, n};
   try {
     // The ordering: kept from the last factorization unless other rows must be delayed now.
-    const std::vector<char> delayed = zero_diagonal_rows(n, nz, rows, columns, a);
+    std::vector<char>& delayed = delayed_flags;
+    zero_diagonal_rows(n, nz, rows, columns, a, diagonal_entries_of(kept.system()), delayed);
     const bool reuse = kept.analysis_in_iw() == 1 && iw[0] == FactorLayout::magic && iw[1] == n && iw[2] == nz &&
                        std::equal(delayed.begin(), delayed.end(), kept.delayed_rows(),
                                   [](char flag, int kept_flag) { return flag == kept_flag; });
@@ -512,6 +569,9 @@ KktConstraintRowsHint::~KktConstraintRowsHint() {
   constraint_rows_hint = previous_;
   // The cached analyses serve the solve that ends here; a large system's would otherwise stay in memory.
   std::vector<Analysis>().swap(recent_analyses);
+  std::vector<DiagonalEntries>().swap(recent_diagonal_entries);
+  std::vector<double>().swap(diagonal_sums);
+  std::vector<char>().swap(delayed_flags);
 }
 
 }  // namespace toptraj::detail
