@@ -12,9 +12,7 @@ extern "C" {
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <mutex>
-#include <queue>
 #include <utility>
 #include <vector>
 
@@ -113,16 +111,25 @@ SymmetricPattern symmetric_pattern(int n, int nz, const int* rows, const int* co
 // (a shortest-path computation from the rows that stay). A delayed row without such a neighbour stays.
 void delayed_order(int n, const SymmetricPattern& pattern, const int* fill_reducing_order,
                    const std::vector<char>& delayed, int* order) {
-  std::vector<std::int64_t> own_key(static_cast<std::size_t>(n)), key(static_cast<std::size_t>(n));
+  // Every key is below 3 n: 2 (n - 1) at most for a row that stays, and each delayed row at most one more than
+  // the largest key before it. The shortest paths by Dial's algorithm (a bucket per key; an offer never goes to a
+  // bucket before the one being emptied), the sort as a counting sort by key with the rows in ascending order
+  // within a key: the keys and the order that a priority queue and a sort of (key, row) pairs give.
+  const auto size = static_cast<std::size_t>(n);
+  const std::size_t key_count = 3 * size;
+  std::vector<std::int64_t> own_key(size), key(size);
   for (int k = 0; k < n; ++k) own_key[fill_reducing_order[k]] = 2 * static_cast<std::int64_t>(k);
-  using Candidate = std::pair<std::int64_t, int>;
-  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> candidates;
-  std::vector<char> settled(static_cast<std::size_t>(n), 0);
+  std::vector<int> bucket_head(key_count, -1), offered_row, next_offer;
+  std::vector<char> settled(size, 0);
   const auto offer_neighbours = [&](int row) {
     for (int p = pattern.columns[row]; p < pattern.columns[row + 1]; ++p) {
       const int neighbour = pattern.rows[p];
-      if (delayed[neighbour] && !settled[neighbour])
-        candidates.push({std::max(own_key[neighbour], key[row] + 1), neighbour});
+      if (delayed[neighbour] && !settled[neighbour]) {
+        const auto bucket = static_cast<std::size_t>(std::max(own_key[neighbour], key[row] + 1));
+        offered_row.push_back(neighbour);
+        next_offer.push_back(bucket_head[bucket]);
+        bucket_head[bucket] = static_cast<int>(offered_row.size()) - 1;
+      }
     }
   };
   for (int i = 0; i < n; ++i) {
@@ -131,18 +138,20 @@ void delayed_order(int n, const SymmetricPattern& pattern, const int* fill_reduc
   }
   for (int i = 0; i < n; ++i)
     if (!delayed[i]) offer_neighbours(i);
-  while (!candidates.empty()) {
-    const auto [candidate_key, row] = candidates.top();
-    candidates.pop();
-    if (settled[row]) continue;
-    settled[row] = 1;
-    key[row] = candidate_key;
-    offer_neighbours(row);
+  for (std::size_t bucket = 0; bucket < key_count; ++bucket) {
+    // Offers made while this bucket is emptied go to later buckets.
+    for (int offer = bucket_head[bucket]; offer >= 0; offer = next_offer[offer]) {
+      const int row = offered_row[offer];
+      if (settled[row]) continue;
+      settled[row] = 1;
+      key[row] = static_cast<std::int64_t>(bucket);
+      offer_neighbours(row);
+    }
   }
-  std::vector<Candidate> sorted(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) sorted[i] = {key[i], i};
-  std::sort(sorted.begin(), sorted.end());
-  for (int k = 0; k < n; ++k) order[k] = sorted[k].second;
+  std::vector<int> first_of_key(key_count + 1, 0);
+  for (int i = 0; i < n; ++i) ++first_of_key[static_cast<std::size_t>(key[i]) + 1];
+  for (std::size_t k = 0; k < key_count; ++k) first_of_key[k + 1] += first_of_key[k];
+  for (int i = 0; i < n; ++i) order[first_of_key[static_cast<std::size_t>(key[i])]++] = i;
 }
 
 // The permuted matrix P A P' as LDL reads it: its upper triangle by columns, one slot per given entry (LDL sums
