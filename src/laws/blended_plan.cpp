@@ -91,29 +91,31 @@ std::string structural_inconsistency(const Problem& problem, const BlendedPlan& 
   if (static_cast<int>(plan.corners.size()) != waypoints - 2)
     return "plan.corners: expected " + std::to_string(waypoints - 2) + " (one per interior waypoint), got " +
            std::to_string(plan.corners.size());
-  auto non_negative = [](const std::string& field, double value) -> std::string {
+  // Field names are built only for a failure: a plan is checked often (blend-opt: every candidate and answer).
+  auto non_negative = [](const auto& field, const char* member, double value) -> std::string {
     if (std::isfinite(value) && value >= 0.0) return "";
-    return field + ": must be finite and >= 0, got " + detail::format_number(value);
+    return field() + member + ": must be finite and >= 0, got " + detail::format_number(value);
   };
-  for (const auto& [field, blend] : {std::pair<std::string, const BoundaryBlend*>{"plan.start", &plan.start},
-                                     std::pair<std::string, const BoundaryBlend*>{"plan.end", &plan.end}}) {
-    if (auto why = non_negative(field + ".duration", blend->duration); !why.empty()) return why;
-    if (auto why = non_negative(field + ".speed", blend->speed); !why.empty()) return why;
+  for (const auto& [name, blend] : {std::pair<const char*, const BoundaryBlend*>{"plan.start", &plan.start},
+                                    std::pair<const char*, const BoundaryBlend*>{"plan.end", &plan.end}}) {
+    const auto field = [name = name] { return std::string(name); };
+    if (auto why = non_negative(field, ".duration", blend->duration); !why.empty()) return why;
+    if (auto why = non_negative(field, ".speed", blend->speed); !why.empty()) return why;
   }
   for (int k = 0; k < static_cast<int>(plan.corners.size()); ++k) {
-    const std::string field = indexed("plan.corners", k);
-    if (auto why = non_negative(field + ".entry_speed", plan.corners[k].entry_speed); !why.empty()) return why;
-    if (auto why = non_negative(field + ".exit_speed", plan.corners[k].exit_speed); !why.empty()) return why;
-    if (auto why = non_negative(field + ".duration", plan.corners[k].duration); !why.empty()) return why;
+    const auto field = [k] { return indexed("plan.corners", k); };
+    if (auto why = non_negative(field, ".entry_speed", plan.corners[k].entry_speed); !why.empty()) return why;
+    if (auto why = non_negative(field, ".exit_speed", plan.corners[k].exit_speed); !why.empty()) return why;
+    if (auto why = non_negative(field, ".duration", plan.corners[k].duration); !why.empty()) return why;
   }
   for (int i = 0; i < static_cast<int>(plan.segments.size()); ++i) {
-    const std::string field = indexed("plan.segments", i);
+    const auto field = [i] { return indexed("plan.segments", i); };
     const SegmentProfile& profile = plan.segments[i];
-    if (auto why = non_negative(field + ".peak_speed", profile.peak_speed); !why.empty()) return why;
-    if (auto why = non_negative(field + ".ramp_acceleration", profile.ramp_acceleration); !why.empty()) return why;
+    if (auto why = non_negative(field, ".peak_speed", profile.peak_speed); !why.empty()) return why;
+    if (auto why = non_negative(field, ".ramp_acceleration", profile.ramp_acceleration); !why.empty()) return why;
     const bool ramps = profile.peak_speed > segment_entry_speed(plan, i) || profile.peak_speed > segment_exit_speed(plan, i);
     if (ramps && !(profile.ramp_acceleration > 0.0))
-      return field + ".ramp_acceleration: must be > 0 when the segment changes speed, got " +
+      return field() + ".ramp_acceleration: must be > 0 when the segment changes speed, got " +
              detail::format_number(profile.ramp_acceleration);
   }
   return "";
@@ -123,24 +125,25 @@ std::string structural_inconsistency(const Problem& problem, const BlendedPlan& 
 bool exceeds(double value, double bound, double slack) { return value > bound * (1.0 + slack); }
 
 /// Checks a velocity change from `from` to `to` over `duration` against the limits (a constant-acceleration
-/// blend: the accelerations are |dv_j| / duration and the speeds peak at the ends).
-std::string velocity_change_inconsistency(const std::string& field, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
+/// blend: the accelerations are |dv_j| / duration and the speeds peak at the ends). `field()` names the blend.
+template <class FieldName>
+std::string velocity_change_inconsistency(const FieldName& field, const Eigen::VectorXd& from, const Eigen::VectorXd& to,
                                           double duration, const JointLimits& limits, double slack) {
   const Eigen::VectorXd change = to - from;
   const double scale = std::max({1.0, from.norm(), to.norm()});
   if (duration == 0.0) {
     if (change.norm() > slack * scale)
-      return field + ".duration: 0, but the velocity changes by " + detail::format_number(change.norm()) + " rad/s";
+      return field() + ".duration: 0, but the velocity changes by " + detail::format_number(change.norm()) + " rad/s";
     return "";
   }
   for (int j = 0; j < change.size(); ++j) {
     const double acceleration = std::abs(change(j)) / duration;
     if (exceeds(acceleration, limits.acceleration(j), slack))
-      return field + ": joint " + std::to_string(j) + " accelerates at " + detail::format_number(acceleration) +
+      return field() + ": joint " + std::to_string(j) + " accelerates at " + detail::format_number(acceleration) +
              " rad/s^2, above its limit " + detail::format_number(limits.acceleration(j));
     for (double speed : {std::abs(from(j)), std::abs(to(j))})
       if (exceeds(speed, limits.velocity(j), slack))
-        return field + ": joint " + std::to_string(j) + " moves at " + detail::format_number(speed) +
+        return field() + ": joint " + std::to_string(j) + " moves at " + detail::format_number(speed) +
                " rad/s, above its limit " + detail::format_number(limits.velocity(j));
   }
   return "";
@@ -238,10 +241,10 @@ std::string plan_inconsistency(const Problem& problem, const BlendedPlan& plan, 
       {"plan.end", plan.end, velocity_or_zero(problem.end_velocity, joints), plan.end.speed * lines.back().direction},
   };
   for (const auto& boundary : boundaries) {
-    const std::string field = boundary.field;
+    const auto field = [&boundary] { return std::string(boundary.field); };
     if (boundary.boundary_velocity.isZero(0.0)) {
       if (boundary.blend.duration != 0.0 || boundary.blend.speed != 0.0)
-        return field + ": a rest boundary has no blend, got duration " + detail::format_number(boundary.blend.duration) +
+        return field() + ": a rest boundary has no blend, got duration " + detail::format_number(boundary.blend.duration) +
                " s and speed " + detail::format_number(boundary.blend.speed) + " rad/s";
       continue;
     }
@@ -251,33 +254,33 @@ std::string plan_inconsistency(const Problem& problem, const BlendedPlan& plan, 
       return why;
   }
   for (int i = 0; i < segment_count; ++i) {
-    const std::string field = indexed("plan.segments", i);
+    const auto field = [i] { return indexed("plan.segments", i); };
     const SegmentLine& line = lines[i];
     const SegmentProfile& profile = plan.segments[i];
     const SegmentTiming timing = segment_timing(plan, line, i);
     const double length_slack = slack * std::max(length_scale, line.length);
     if (line.length < -length_slack)
-      return field + ": the boundary blend overruns the segment, its line length is " + detail::format_number(line.length) + " rad";
+      return field() + ": the boundary blend overruns the segment, its line length is " + detail::format_number(line.length) + " rad";
     if (exceeds(timing.entry_speed, profile.peak_speed, slack) || exceeds(timing.exit_speed, profile.peak_speed, slack))
-      return field + ".peak_speed: " + detail::format_number(profile.peak_speed) + " is below the entry speed " +
+      return field() + ".peak_speed: " + detail::format_number(profile.peak_speed) + " is below the entry speed " +
              detail::format_number(timing.entry_speed) + " or the exit speed " + detail::format_number(timing.exit_speed);
     if (exceeds(profile.peak_speed, line.speed_limit, slack))
-      return field + ".peak_speed: " + detail::format_number(profile.peak_speed) + " exceeds the line's speed limit " +
+      return field() + ".peak_speed: " + detail::format_number(profile.peak_speed) + " exceeds the line's speed limit " +
              detail::format_number(line.speed_limit);
     if (exceeds(profile.ramp_acceleration, line.acceleration_limit, slack))
-      return field + ".ramp_acceleration: " + detail::format_number(profile.ramp_acceleration) +
+      return field() + ".ramp_acceleration: " + detail::format_number(profile.ramp_acceleration) +
              " exceeds the line's acceleration limit " + detail::format_number(line.acceleration_limit);
     if (timing.remaining_length < -length_slack)
-      return field + ": the corner blends' shares exceed the line length by " + detail::format_number(-timing.remaining_length) + " rad";
+      return field() + ": the corner blends' shares exceed the line length by " + detail::format_number(-timing.remaining_length) + " rad";
     if (timing.ramp_length_excess > length_slack)
-      return field + ": the ramps need " + detail::format_number(timing.ramp_length_excess) + " rad more than the " +
+      return field() + ": the ramps need " + detail::format_number(timing.ramp_length_excess) + " rad more than the " +
              detail::format_number(timing.remaining_length) + " rad left between the blends";
     if (profile.peak_speed == 0.0 && timing.remaining_length > length_slack)
-      return field + ".peak_speed: 0, but " + detail::format_number(timing.remaining_length) + " rad are left to cover";
+      return field() + ".peak_speed: 0, but " + detail::format_number(timing.remaining_length) + " rad are left to cover";
   }
 
   for (int k = 0; k < static_cast<int>(plan.corners.size()); ++k) {
-    const std::string field = indexed("plan.corners", k);
+    const auto field = [k] { return indexed("plan.corners", k); };
     const CornerBlend& corner = plan.corners[k];
     const Eigen::VectorXd incoming = corner.entry_speed * lines[k].direction;
     const Eigen::VectorXd outgoing = corner.exit_speed * lines[k + 1].direction;
@@ -285,7 +288,7 @@ std::string plan_inconsistency(const Problem& problem, const BlendedPlan& plan, 
       return why;
     const double deviation = (outgoing - incoming).norm() * corner.duration / 8.0;  // at the blend's middle
     if (deviation > problem.tolerance + slack * length_scale)
-      return field + ": cuts waypoint " + std::to_string(k + 1) + " by " + detail::format_number(deviation) +
+      return field() + ": cuts waypoint " + std::to_string(k + 1) + " by " + detail::format_number(deviation) +
              " rad, more than the tolerance " + detail::format_number(problem.tolerance);
   }
 
