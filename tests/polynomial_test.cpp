@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 
 namespace toptraj {
 namespace {
@@ -71,6 +72,39 @@ TEST(Polynomial, MaxAbsFindsInteriorExtremum) {
   EXPECT_DOUBLE_EQ(max_abs_on_interval(std::vector<double>{}, 0.0, 1.0), 0.0);
   // A NaN coefficient is reported, never hidden behind a finite candidate.
   EXPECT_TRUE(std::isnan(max_abs_on_interval(std::vector<double>{std::nan(""), 1.0, 1.0}, 0.0, 1.0)));
+}
+
+TEST(Polynomial, FixedRoomVersionsGiveTheSameRootsAndCandidatesInTheSameOrder) {
+  // The exact check measures with the versions that write into the caller's array; they must be the allocating
+  // ones' values bit for bit, in the same order, and refuse an array without the room they promise to need.
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> root(-2.0, 3.0), coefficient(-5.0, 5.0);
+  int compared = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    std::vector<double> p(1 + rng() % 11);
+    if (trial % 2 == 0) {
+      std::vector<double> roots(p.size() - 1);
+      for (double& r : roots) r = root(rng);
+      p = from_roots(roots, coefficient(rng));
+    } else {
+      for (double& c : p) c = coefficient(rng);
+    }
+    const std::vector<double> roots = real_roots_in_interval(p, -1.0, 2.0);
+    std::vector<double> room(p.size() + 1, -7.0);
+    const int root_count = real_roots_in_interval(p, -1.0, 2.0, std::span(room).first(p.size() - 1));
+    ASSERT_EQ(root_count, static_cast<int>(roots.size()));
+    for (int i = 0; i < root_count; ++i) EXPECT_EQ(room[i], roots[i]);
+    const std::vector<double> candidates = extremum_candidates(p, -1.0, 2.0);
+    const int candidate_count = extremum_candidates(p, -1.0, 2.0, room);
+    ASSERT_EQ(candidate_count, static_cast<int>(candidates.size()));
+    for (int i = 0; i < candidate_count; ++i) EXPECT_EQ(room[i], candidates[i]);
+    compared += root_count + candidate_count;
+  }
+  EXPECT_GT(compared, 2000);
+  const std::vector<double> quadratic{1.0, 0.0, -1.0};
+  std::vector<double> small(1);
+  EXPECT_THROW(real_roots_in_interval(quadratic, -2.0, 2.0, small), std::invalid_argument);
+  EXPECT_THROW(extremum_candidates(quadratic, -2.0, 2.0, std::span(small).first(0)), std::invalid_argument);
 }
 
 TEST(Polynomial, DegreeBeyondTheSupportedOneIsRefused) {

@@ -95,6 +95,12 @@ void require_supported_degree(std::span<const double> coefficients) {
                                 " exceeds the supported " + std::to_string(kMaxDegree));
 }
 
+void require_room(std::span<double> out, std::size_t needed) {
+  if (out.size() < needed)
+    throw std::invalid_argument("polynomial: room for " + std::to_string(out.size()) + " values, " +
+                                std::to_string(needed) + " needed");
+}
+
 // Calls visit(x) for both ends and every real root of the derivative in [lower, upper], without allocating.
 template <class Visit>
 void visit_extremum_candidates(std::span<const double> coefficients, double lower, double upper, Visit&& visit) {
@@ -112,10 +118,6 @@ void visit_extremum_candidates(std::span<const double> coefficients, double lowe
 
 }  // namespace
 
-double evaluate_polynomial(std::span<const double> coefficients, double x) {
-  return evaluate(coefficients.data(), static_cast<int>(coefficients.size()) - 1, x);
-}
-
 std::vector<double> differentiate_polynomial(std::span<const double> coefficients) {
   std::vector<double> derivative;
   for (std::size_t k = 1; k < coefficients.size(); ++k) derivative.push_back(static_cast<double>(k) * coefficients[k]);
@@ -129,10 +131,23 @@ std::vector<double> real_roots_in_interval(std::span<const double> coefficients,
   return std::vector<double>(roots.begin(), roots.begin() + count);
 }
 
+int real_roots_in_interval(std::span<const double> coefficients, double lower, double upper, std::span<double> roots) {
+  require_supported_degree(coefficients);
+  require_room(roots, coefficients.size() - std::min<std::size_t>(coefficients.size(), 1));
+  return roots_in_interval(coefficients.data(), static_cast<int>(coefficients.size()), lower, upper, roots.data());
+}
+
 std::vector<double> extremum_candidates(std::span<const double> coefficients, double lower, double upper) {
   std::vector<double> candidates;
   visit_extremum_candidates(coefficients, lower, upper, [&](double x) { candidates.push_back(x); });
   return candidates;
+}
+
+int extremum_candidates(std::span<const double> coefficients, double lower, double upper, std::span<double> candidates) {
+  require_room(candidates, coefficients.size() + 1);
+  int count = 0;
+  visit_extremum_candidates(coefficients, lower, upper, [&](double x) { candidates[count++] = x; });
+  return count;
 }
 
 double max_abs_on_interval(std::span<const double> coefficients, double lower, double upper) {

@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
+#include <tuple>
 
 #include "toptraj/polynomial.hpp"
 
@@ -98,17 +100,22 @@ double max_distance_from_line_segment(const Trajectory& trajectory, int piece, d
   add_product(projection, projection, -1.0, to_line);
   for (int k = 0; k < kCoefficientCount; ++k) beyond[k] -= 2.0 * line.length * projection[k];
   beyond[0] += line.length * line.length;
-  std::vector<double> candidates{lower, upper};
-  auto add = [&](const std::vector<double>& roots) { candidates.insert(candidates.end(), roots.begin(), roots.end()); };
-  for (const SquareRow* polynomial : {&squared, &to_line, &beyond}) add(extremum_candidates(*polynomial, lower, upper));
+  // The candidates in a fixed array (a part is measured thousands of times per check): both ends, each square's
+  // extremum candidates, the roots of the projection and of its distance past the end.
+  std::array<double, 2 + 3 * (std::tuple_size_v<SquareRow> + 1) + 2 * kCoefficientCount> candidates;
+  std::size_t count = 0;
+  candidates[count++] = lower;
+  candidates[count++] = upper;
+  for (const SquareRow* polynomial : {&squared, &to_line, &beyond})
+    count += static_cast<std::size_t>(extremum_candidates(*polynomial, lower, upper, std::span(candidates).subspan(count)));
   if (line.length > 0.0) {
-    add(real_roots_in_interval(projection, lower, upper));
+    count += static_cast<std::size_t>(real_roots_in_interval(projection, lower, upper, std::span(candidates).subspan(count)));
     Row past_end = projection;
     past_end[0] -= line.length;
-    add(real_roots_in_interval(past_end, lower, upper));
+    count += static_cast<std::size_t>(real_roots_in_interval(past_end, lower, upper, std::span(candidates).subspan(count)));
   }
   double largest = 0.0;
-  for (double tau : candidates) {
+  for (const double tau : std::span(candidates).first(count)) {
     evaluate_piece(coefficients, tau, point);
     const double distance = distance_to_line_segment(point, line);
     if (!(distance <= largest)) largest = distance;  // a NaN wins and stays
@@ -216,10 +223,12 @@ double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorX
       for (int a = 0; a < kCoefficientCount; ++a)
         for (int b = 0; b < kMaxPieceDegree; ++b) slope[a + b] += shifted[a] * rate[b];
     }
-    std::vector<double> candidates = real_roots_in_interval(slope, lower, upper);
-    candidates.push_back(lower);
-    candidates.push_back(upper);
-    for (double tau : candidates) best = std::min(best, norm_of_difference_at(trajectory, piece, tau, point));
+    std::array<double, std::tuple_size_v<decltype(slope)> + 2> candidates;  // the roots, then both ends
+    std::size_t count = static_cast<std::size_t>(real_roots_in_interval(slope, lower, upper, candidates));
+    candidates[count++] = lower;
+    candidates[count++] = upper;
+    for (const double tau : std::span(candidates).first(count))
+      best = std::min(best, norm_of_difference_at(trajectory, piece, tau, point));
   }
   return best;
 }
