@@ -191,19 +191,26 @@ TEST(BlendOpt, ConvergesWhereTheRepairSlowedShortBlendsAtTheirToleranceCaps) {
   EXPECT_LT(result.trajectory.duration(), 0.6 * 20.733203886029866);
 }
 
-// Soak problems of seed 8 (combined: one joint, turn-backs and near-repeated waypoints 1e-15 to 1e-9 of the length
-// unit apart) on which the restricted first run ended longer than the warm start and the full formulation could not
-// meet the length rows of the tiniest segments (their rounding is 4e-6 of the row): Ipopt stopped at an acceptable
-// point 1.7e-4 and 3.8e-6 off such a row, a fallback to its repaired last point. From there, with those segments
-// coasting, the run converges (docs/blend-opt.md, "Unresolvable length rows").
+// Soak problems (one joint, turn-backs and near-repeated waypoints 1e-15 to 1e-9 of the length unit apart) on which
+// the full formulation could not meet the length rows of the tiniest segments (their rounding is up to 4e-6 of the
+// row). Seed 8, 2929 and 3059: the restricted first run ended longer than the warm start, and Ipopt stopped at an
+// acceptable point 1.7e-4 and 3.8e-6 off such a row, a fallback to its repaired last point. Seed 9, 357: the full
+// formulation made no progress from the warm start (Search_Direction_Becomes_Too_Small), a fallback to it. From
+// there, with those segments coasting, the run converges (docs/blend-opt.md, "Unresolvable length rows").
 TEST(BlendOpt, ConvergesWhereTheFullFormulationCannotResolveTinySegments) {
-  const std::vector<std::pair<std::int64_t, double>> fallbacks_before = {{2929, 28.178646608125216}, {3059, 12.014083579150167}};
+  struct Case {
+    std::uint64_t seed;
+    std::int64_t index;
+    double fallback_duration;
+  };
+  const std::vector<Case> fallbacks_before = {{8, 2929, 28.178646608125216}, {8, 3059, 12.014083579150167},
+                                              {9, 357, 1.4241128512448955}};
   SolveOptions options;
   options.max_solve_time = 300.0;
-  for (const auto& [index, fallback_duration] : fallbacks_before) {
-    const SolveResult result = solve(soak::draw_soak_problem(8, index).problem, "blend-opt", options);
-    EXPECT_EQ(result.termination, Termination::success) << index << ": " << result.status;
-    EXPECT_LE(result.trajectory.duration(), fallback_duration * (1.0 + 1e-9)) << index;
+  for (const Case& c : fallbacks_before) {
+    const SolveResult result = solve(soak::draw_soak_problem(c.seed, c.index).problem, "blend-opt", options);
+    EXPECT_EQ(result.termination, Termination::success) << c.seed << "/" << c.index << ": " << result.status;
+    EXPECT_LE(result.trajectory.duration(), c.fallback_duration * (1.0 + 1e-9)) << c.seed << "/" << c.index;
   }
 }
 

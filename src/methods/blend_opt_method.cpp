@@ -221,11 +221,13 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   }
   if (best.termination != Termination::fallback) return best;
   // A segment far shorter than its speeds' scale has a length row whose rounding exceeds the constraint tolerance,
-  // which no run can meet: when the fallback's answer is the repaired last point of a run, the NLP runs again from
-  // it with the segments whose rows it cannot resolve coasting (docs/blend-opt.md, "Unresolvable length rows").
+  // which no run can meet: when the fallback's answer is the repaired last point of a run or the warm start, the NLP
+  // runs again from it with the segments whose rows it cannot resolve coasting (docs/blend-opt.md, "Unresolvable
+  // length rows").
   const CheckedPlan* last = nullptr;
   for (const std::optional<CheckedPlan>* candidate : {&answer, &full_answer, &unscaled_answer})
     if (*candidate && (*candidate)->checked.duration == best.trajectory.duration()) last = &**candidate;
+  if (!last && warm->checked.duration == best.trajectory.duration()) last = &*warm;
   if (!last) return best;
   const BlendNlp at_last(problem, last->plan);
   const std::vector<char> unresolved = at_last.segments_unresolved_at(at_last.variables_from_plan(last->plan));
