@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "test_support.hpp"
 
@@ -110,6 +111,18 @@ TEST(TrajectoryCheck, ContinuityAllowsTheRoundingOfTheTermsAPositionSumsOnly) {
   EXPECT_TRUE(rounded.passes(problem)) << rounded.first_failure(problem);
   const std::string failure = check_trajectory(overshoot(1e-6), problem).first_failure(problem);
   EXPECT_NE(failure.find("position jump"), std::string::npos) << failure;
+}
+
+TEST(TrajectoryCheck, TermsThatOverflowAllowNoRounding) {
+  // An infinite sum of terms must not become an infinite allowance for jumps and end errors.
+  const Problem problem = testing::make_problem({{0.0}, {1.0}}, {1.0}, {1.0});
+  TrajectoryCheck check;
+  check.max_position_terms = check.max_velocity_terms = std::numeric_limits<double>::infinity();
+  check.max_position_jump = 1.0;
+  EXPECT_NE(check.first_failure(problem).find("position jump"), std::string::npos) << check.first_failure(problem);
+  check.max_position_jump = 0.0;
+  check.end_velocity_error = std::numeric_limits<double>::infinity();
+  EXPECT_NE(check.first_failure(problem).find("end velocity error"), std::string::npos) << check.first_failure(problem);
 }
 
 TEST(TrajectoryCheck, PathDeviationOfABlendIsItsDistanceFromBothLines) {

@@ -329,8 +329,9 @@ std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTo
   // an end error compares two such values. On a trajectory that reaches 1e7 rad on its way (a 629 rad/s start
   // braked at 0.02 rad/s^2) that is 2e-8 rad, above 1e-9 times the waypoints' scale; elsewhere it is negligible.
   const double evaluation_rounding = 2.0 * kMaxPieceDegree * std::numeric_limits<double>::epsilon();
-  const double position_allowance = evaluation_rounding * max_position_terms;
-  const double velocity_allowance = evaluation_rounding * max_velocity_terms;
+  // Terms that overflowed (or came from non-finite pieces, which fail below anyway) allow nothing.
+  const double position_allowance = std::isfinite(max_position_terms) ? evaluation_rounding * max_position_terms : 0.0;
+  const double velocity_allowance = std::isfinite(max_velocity_terms) ? evaluation_rounding * max_velocity_terms : 0.0;
   const double ratio_limit = 1.0 + tolerances.limit_ratio;
   if (!(max_velocity_ratio <= ratio_limit))
     return describe(joint_label("max_velocity_ratio", worst_velocity_joint).c_str(), max_velocity_ratio, 1.0);

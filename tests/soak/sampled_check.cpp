@@ -40,7 +40,7 @@ double terms_rounding(const Trajectory& trajectory, int order, double ulps) {
       largest = std::max(largest, sum);
     }
   }
-  return ulps * std::numeric_limits<double>::epsilon() * largest;
+  return std::isfinite(largest) ? ulps * std::numeric_limits<double>::epsilon() * largest : 0.0;  // overflow allows nothing
 }
 
 struct Sample {
