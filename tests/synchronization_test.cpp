@@ -215,6 +215,41 @@ TEST(TimeSynchronization, RandomStatesFinishTogetherWithinTheLimitsAtTheSmallest
   EXPECT_GT(skipped_gaps, cases / 100);
 }
 
+// The last segments of two soak problems (seed 9, 2269 and 107899, trapezoid-stop): 292 s and 2.8e5 s long, with
+// a joint that coasts slowly and ramps in 3.5e-7 s or 2.6e-8 s to an end velocity at its limit. The pieces'
+// durations are differences of breakpoint times rounded to their ulps, and a ramp evaluated from its start
+// overshot that end velocity by its acceleration times the rounding: 1 + 2.6e-8 and 1 + 5.6e-7 of the limit.
+TEST(TimeSynchronization, RampsEndingAtAVelocityLimitStayWithinItOnLongSegments) {
+  struct Case {
+    std::vector<double> start, end, end_velocity, velocity_limit, acceleration_limit;
+  };
+  const std::vector<Case> cases{
+      {{1.8807904584098278, 3.741631048741501, 0.569158028587627},
+       {2.7478414288291653, 3.5068916088025377, 0.5093362433056684},
+       {0.00042359319039300404, -0.0039052397494516527, -0.023405857407616592},
+       {0.002967139212771475, 0.0039052397494516527, 0.04210779616667638},
+       {84.32408572323666, 8835.86231279825, 1.6767174484427787}},
+      {{-16.34325242621795, 23.088476413822285},
+       {14.960960593376187, 28.686272946539848},
+       {0.0003286386387185127, -1.993350819457372e-05},
+       {0.0003286386387185127, 1.993350819457372e-05},
+       {12.04839402553236, 1521.341032151336}}};
+  const auto vector_of = [](const std::vector<double>& values) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const SegmentEnds ends{vector_of(c.start), vector_of(c.end), Eigen::VectorXd::Zero(static_cast<Eigen::Index>(c.start.size())),
+                           vector_of(c.end_velocity)};
+    const JointLimits limits{vector_of(c.velocity_limit), vector_of(c.acceleration_limit)};
+    ASSERT_FALSE(synchronize_in_phase(ends, limits).is_possible());
+    const TimeSynchronization result = synchronize_in_time(ends, limits);
+    const TrajectoryCheck check = check_trajectory(result.trajectory, problem_of(ends, limits));
+    EXPECT_LE(check.max_velocity_ratio, 1.0 + 1e-15) << "case " << k;
+    expect_passes_exact_check(result.trajectory, ends, limits, "case " + std::to_string(k));
+  }
+}
+
 // Velocity and acceleration columns of every piece lie along the line; the first piece starts on it.
 void expect_straight(const Trajectory& trajectory, const SegmentEnds& ends, const std::string& context) {
   const Eigen::VectorXd displacement = ends.end_position - ends.start_position;

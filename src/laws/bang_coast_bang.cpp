@@ -63,6 +63,48 @@ ProfileState profile_state_at(const BangCoastBangProfile& profile, double t) {
           profile.phase_start_velocities[phase] + acceleration * tau, acceleration};
 }
 
+namespace {
+
+// A breakpoint of a merged trajectory: its time and its time to go before the end. A joint's first switch is
+// exact as a time (its first ramp's duration), its second as a time to go (its last ramp's); the other of the two
+// is rounded to an ulp of the duration (1.5e-11 s at 1e5 s).
+struct Breakpoint {
+  double time;
+  double to_go;
+  bool to_go_is_exact;
+};
+
+// How long the piece between two breakpoints lasts, from the exact sides of both where they have one.
+double piece_duration(const Breakpoint& start, const Breakpoint& end) {
+  return start.to_go_is_exact && end.to_go_is_exact ? start.to_go - end.to_go : end.time - start.time;
+}
+
+// A joint's state at the start of a piece, with the acceleration of the phase that holds the piece (`middle`).
+// A piece late in the trajectory starts at a time to go: its last ramp and the coast before it are evaluated back
+// from the profile's end, so that a short last ramp after a long segment ends in the profile's own end state.
+// Evaluated forward, it missed that state by its acceleration times the rounding of the breakpoints' times, and
+// stepped over a velocity limit that it ends at by 1 + 5.6e-7 of it (soak, seed 9, problem 107899, a 2.6e-8-s
+// ramp at 2.8e5 s).
+ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Breakpoint& start, double middle) {
+  const int phase = middle < profile.phase_start_times[1] ? 0 : (middle < profile.phase_start_times[2] ? 1 : 2);
+  const double acceleration = profile.phase_accelerations[phase];
+  if (!start.to_go_is_exact || phase == 0) {
+    ProfileState state = profile_state_at(profile, start.time);
+    state.acceleration = acceleration;
+    return state;
+  }
+  const double last_ramp = profile.phase_durations[2];
+  if (phase == 1) {
+    const double coast_velocity = profile.phase_start_velocities[2];
+    return {profile.phase_start_positions[2] - coast_velocity * (start.to_go - last_ramp), coast_velocity, 0.0};
+  }
+  const double end_velocity = profile.phase_start_velocities[3], to_go = start.to_go;
+  return {profile.phase_start_positions[3] - end_velocity * to_go + 0.5 * acceleration * to_go * to_go,
+          end_velocity - acceleration * to_go, acceleration};
+}
+
+}  // namespace
+
 Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles, const Eigen::VectorXd& start_positions) {
   const int joint_count = static_cast<int>(profiles.size());
   if (joint_count < 1) throw std::invalid_argument("profiles_to_trajectory: profiles is empty");
@@ -78,26 +120,31 @@ Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles
   }
 
   // Breakpoints: every joint's phase switches, merged and sorted.
-  std::vector<double> breakpoints{0.0, duration};
-  for (const BangCoastBangProfile& profile : profiles)
-    for (int phase = 1; phase < 3; ++phase) breakpoints.push_back(std::clamp(profile.phase_start_times[phase], 0.0, duration));
-  std::sort(breakpoints.begin(), breakpoints.end());
+  std::vector<Breakpoint> breakpoints{{0.0, duration, false}, {duration, 0.0, true}};
+  for (const BangCoastBangProfile& profile : profiles) {
+    const double first_switch = std::clamp(profile.phase_start_times[1], 0.0, duration);
+    const double last_ramp = std::clamp(profile.phase_durations[2], 0.0, duration);
+    breakpoints.push_back({first_switch, duration - first_switch, false});
+    breakpoints.push_back({duration - last_ramp, last_ramp, true});
+  }
+  std::sort(breakpoints.begin(), breakpoints.end(), [](const Breakpoint& a, const Breakpoint& b) { return a.time < b.time; });
 
   Trajectory trajectory(joint_count);
   Eigen::VectorXd position(joint_count), velocity(joint_count), acceleration(joint_count);
   const double negligible = detail::negligible_piece_duration(duration);
-  double piece_start = 0.0;
+  Breakpoint piece_start = breakpoints.front();
   for (std::size_t k = 1; k < breakpoints.size(); ++k) {
-    const double piece_end = k + 1 == breakpoints.size() ? duration : breakpoints[k];
-    if (piece_end - piece_start <= negligible) continue;
-    const double middle = 0.5 * (piece_start + piece_end);
+    const Breakpoint& piece_end = k + 1 == breakpoints.size() ? Breakpoint{duration, 0.0, true} : breakpoints[k];
+    const double piece_length = piece_duration(piece_start, piece_end);
+    if (piece_length <= negligible) continue;
+    const double middle = 0.5 * (piece_start.time + piece_end.time);
     for (int joint = 0; joint < joint_count; ++joint) {
-      const ProfileState start = profile_state_at(profiles[joint], piece_start);
+      const ProfileState start = state_at_piece_start(profiles[joint], piece_start, middle);
       position(joint) = start_positions(joint) + start.position;
       velocity(joint) = start.velocity;
-      acceleration(joint) = profile_state_at(profiles[joint], middle).acceleration;
+      acceleration(joint) = start.acceleration;
     }
-    trajectory.append_piece(piece_end - piece_start, constant_acceleration_piece(position, velocity, acceleration));
+    trajectory.append_piece(piece_length, constant_acceleration_piece(position, velocity, acceleration));
     piece_start = piece_end;
   }
   return trajectory;
