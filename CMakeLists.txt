@@ -63,6 +63,9 @@ target_link_libraries(toptraj_nlp PUBLIC toptraj_laws)
 toptraj_layer_library(toptraj_ipopt nlp/ipopt)
 add_library(toptraj::ipopt ALIAS toptraj_ipopt)
 target_link_libraries(toptraj_ipopt PUBLIC toptraj_nlp PRIVATE PkgConfig::IPOPT toptraj_suitesparse)
+# src/nlp/ipopt/blas_idamax.hpp: BLAS's idamax_ for the whole program. Nothing refers to its object by name, so
+# every program that links this library is told to take it from the archive.
+target_link_options(toptraj_ipopt INTERFACE "LINKER:--undefined=idamax_")
 toptraj_layer_library(toptraj_nlopt nlp/nlopt)
 add_library(toptraj::nlopt ALIAS toptraj_nlopt)
 target_link_libraries(toptraj_nlopt PUBLIC toptraj_nlp PRIVATE NLopt::nlopt)
