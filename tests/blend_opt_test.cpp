@@ -188,6 +188,21 @@ TEST(BlendOpt, AutomaticSolverChoosesByStartAndSizeAndAgreesWithIpopt) {
   EXPECT_EQ(nlp_solver_named("IPOPT"), std::nullopt);
 }
 
+// SLSQP stops once its steps change the duration by rounding only (nlopt_backend.cpp, kObjectiveTolerance): on the
+// 10-waypoint walk of seed 2 after 3 evaluations, where a tolerance of 5 ulps took 9; Ipopt's answer all the same.
+TEST(BlendOpt, SlsqpStopsOnceItsStepsChangeTheDurationByRoundingOnly) {
+  const Problem walk = bench::arm_walk(10, 2);
+  SolveOptions ipopt_options;
+  ipopt_options.nlp_solver = NlpSolver::ipopt;
+  const SolveResult automatic = solve(walk, "blend-opt");
+  const SolveResult ipopt = solve(walk, "blend-opt", ipopt_options);
+  ASSERT_EQ(automatic.termination, Termination::success) << automatic.status;
+  ASSERT_EQ(ipopt.termination, Termination::success) << ipopt.status;
+  EXPECT_EQ(automatic.nlp.solver, "nlopt");
+  EXPECT_LE(automatic.nlp.iterations, 4);
+  EXPECT_NEAR(automatic.trajectory.duration(), ipopt.trajectory.duration(), kMemberRounding * ipopt.trajectory.duration());
+}
+
 TEST(BlendOpt, IterationLimitFallsBackHonestlyToAFeasibleTrajectory) {
   const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, 0.05);
   SolveOptions options;

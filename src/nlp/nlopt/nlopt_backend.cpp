@@ -11,6 +11,14 @@
 namespace toptraj::detail {
 namespace {
 
+// SLSQP stops after a step that changes the objective by less than kObjectiveTolerance relative, or the point by less
+// than kPointTolerance. At 1e-15 (about 5 ulps of a sum of durations) it waited for the rounding noise to fall below
+// that; 1e-14 takes 23 % fewer evaluations on 226 runs from blend-opt's near-optimal starts (seeded 8- to
+// 12-waypoint walks), the durations the same but 1-2 ulps either way; 1e-12 stopped one of them 9.3e-6 longer
+// (docs/performance.md, "Session 10").
+constexpr double kObjectiveTolerance = 1e-14;
+constexpr double kPointTolerance = 1e-12;
+
 std::string result_name(nlopt_result result) {
   switch (result) {
     case NLOPT_SUCCESS: return "SUCCESS";
@@ -122,8 +130,8 @@ NlpRun solve_with_nlopt(const SparseNlp& nlp, std::span<const double> start, con
   if (!problem.equalities.empty())
     nlopt_add_equality_mconstraint(optimizer, static_cast<unsigned>(problem.equalities.size()), equality_callback,
                                    &problem, equality_tolerances.data());
-  nlopt_set_ftol_rel(optimizer, 1e-15);
-  nlopt_set_xtol_rel(optimizer, 1e-12);
+  nlopt_set_ftol_rel(optimizer, kObjectiveTolerance);
+  nlopt_set_xtol_rel(optimizer, kPointTolerance);
   nlopt_set_maxeval(optimizer, std::max(1, options.max_iterations));
   nlopt_set_maxtime(optimizer, std::max(1e-3, options.max_solve_time));
 
