@@ -210,8 +210,14 @@ TEST(BlendOpt, IterationLimitFallsBackHonestlyToAFeasibleTrajectory) {
   const SolveResult result = solve(square, "blend-opt", options);
   ASSERT_TRUE(result.is_usable()) << result.status;
   EXPECT_EQ(result.termination, Termination::fallback);
-  EXPECT_EQ(result.status, "fallback: ipopt returned Maximum_Iterations_Exceeded");
+  // Under NlpSolver::automatic SLSQP gives a second opinion from the warm start, with the same iteration limit.
+  EXPECT_EQ(result.status, "fallback: ipopt returned Maximum_Iterations_Exceeded; then nlopt returned MAXEVAL_REACHED");
   EXPECT_LE(result.trajectory.duration(), result.nlp.warm_start_duration * (1.0 + kMemberRounding));
+
+  options.nlp_solver = NlpSolver::ipopt;
+  const SolveResult ipopt = solve(square, "blend-opt", options);
+  EXPECT_EQ(ipopt.termination, Termination::fallback);
+  EXPECT_EQ(ipopt.status, "fallback: ipopt returned Maximum_Iterations_Exceeded");
 
   options.nlp_solver = NlpSolver::nlopt;
   const SolveResult nlopt = solve(square, "blend-opt", options);

@@ -272,9 +272,15 @@ TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {
   options.max_iterations = 1;
   const SolveResult result = solve_ok(square, options);
   EXPECT_EQ(result.termination, Termination::fallback);
-  EXPECT_EQ(result.status, "fallback: ipopt returned Maximum_Iterations_Exceeded");
+  // Under NlpSolver::automatic SLSQP gives a second opinion from the warm start, with the same iteration limit.
+  EXPECT_EQ(result.status, "fallback: ipopt returned Maximum_Iterations_Exceeded; then nlopt returned MAXEVAL_REACHED");
   EXPECT_LE(result.trajectory.duration(), result.nlp.warm_start_duration * (1.0 + kMemberRounding));
   EXPECT_LE(result.check.max_deviation, kPassage);
+  options.nlp_solver = NlpSolver::ipopt;
+  const SolveResult ipopt = solve_ok(square, options);
+  EXPECT_EQ(ipopt.termination, Termination::fallback);
+  EXPECT_EQ(ipopt.status, "fallback: ipopt returned Maximum_Iterations_Exceeded");
+
   options.nlp_solver = NlpSolver::nlopt;
   const SolveResult nlopt = solve_ok(square, options);
   EXPECT_EQ(nlopt.termination, Termination::fallback);

@@ -31,7 +31,7 @@ std::optional<NlpSolver> nlp_solver_named(std::string_view name);
 struct SolveOptions {
   NlpSolver nlp_solver = NlpSolver::automatic;  ///< back-end of the NLP methods
   int max_iterations = 3000;                ///< blend-opt: NLP iteration limit
-  double max_solve_time = 30.0;             ///< [s] NLP methods: wall-clock limit of one NLP solve (both runs of NlpSolver::automatic)
+  double max_solve_time = 30.0;             ///< [s] NLP methods: wall-clock limit of one NLP solve (all runs of NlpSolver::automatic)
   bool warm_start = true;                   ///< blend-opt: start from the closed-form blend law
   bool measure_cold_start = false;          ///< blend-opt: also solve cold and report its iterations
   double blend_fixed_half_time = 0.1;       ///< [s] blend-fixed: predefined blend time on each side of a waypoint (§2.4)

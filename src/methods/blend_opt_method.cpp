@@ -111,6 +111,13 @@ std::optional<CheckedPlan> best_warm_start(const Problem& problem, std::string& 
   return std::nullopt;
 }
 
+// The last of the checked plans whose trajectory lasts `duration` (an outcome's answer is one of them), or null.
+const CheckedPlan* plan_of(const std::vector<CheckedPlan>& plans, double duration) {
+  for (auto plan = plans.rbegin(); plan != plans.rend(); ++plan)
+    if (plan->checked.duration == duration) return &*plan;
+  return nullptr;
+}
+
 // Of two attempts at the same problem, the one with the shorter answer (on a tie the converged one), carrying
 // the other's cost too.
 MethodOutcome shorter_outcome(MethodOutcome first, MethodOutcome second) {
@@ -137,9 +144,10 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
 
   bool rescaled = false;    // whether the last attempt's solver saw rescaled variables
   int restricted_parts = 0;  // the last attempt's CornerKind::short_blend corners and coasting segments
-  // One solver run from `start`, a checked family member; `answer` receives the plan of its last checked point.
+  // One solver run from `start`, a checked family member; `answers` receives the plans of its checked points (a
+  // run can check several: the points of a retry and of a second opinion too).
   auto attempt = [&](const CheckedPlan& start, bool rescale, double short_blend_duration, const SolveOptions& run_options,
-                     std::optional<CheckedPlan>* answer = nullptr, const std::vector<char>& coasting = {}) {
+                     std::vector<CheckedPlan>* answers = nullptr, const std::vector<char>& coasting = {}) {
     return run_nlp_method(start.checked, [&] {
       auto blend = std::make_unique<BlendNlp>(problem, start.plan, short_blend_duration, coasting);
       const BlendNlp& formulation = *blend;
@@ -165,14 +173,14 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
       } else {
         parts.nlp = std::move(blend);
       }
-      parts.checked_solution = [&problem, &formulation, scaled_nlp, answer](std::span<const double> y, std::string& rejected) {
+      parts.checked_solution = [&problem, &formulation, scaled_nlp, answers](std::span<const double> y, std::string& rejected) {
         const std::vector<double> x = scaled_nlp ? scaled_nlp->unscaled(y) : std::vector<double>(y.begin(), y.end());
         BlendedPlan plan;
         std::optional<CheckedTrajectory> checked;
         if (rejected = formulation.repaired_plan(x, plan); rejected.empty())
           if (std::optional<CheckedPlan> repaired = check_plan(problem, plan, rejected)) {
             checked = repaired->checked;
-            if (answer) *answer = std::move(repaired);
+            if (answers) answers->push_back(std::move(*repaired));
           }
         return checked;
       };
@@ -181,17 +189,18 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   };
   // Short blend corners and coasting segments first (kShortBlendStages); when that run falls back, the full
   // formulation as well.
-  std::optional<CheckedPlan> answer;
-  MethodOutcome best = attempt(*warm, true, kShortBlendStages[0], options, &answer);
+  std::vector<CheckedPlan> answers;
+  MethodOutcome best = attempt(*warm, true, kShortBlendStages[0], options, &answers);
   if (restricted_parts > 0 && best.termination == Termination::success) {
     // Refinements, each from the best answer so far, with fewer corners and segments restricted.
     for (std::size_t stage = 1; stage < std::size(kShortBlendStages); ++stage) {
-      if (!answer || answer->checked.duration != best.trajectory.duration()) break;
+      const CheckedPlan* current = plan_of(answers, best.trajectory.duration());
+      if (!current) break;
       SolveOptions refine = remaining_options();
       if (refine.max_solve_time <= 0.0) break;
       refine.max_iterations = std::min(refine.max_iterations, kRefinementIterations);
-      const CheckedPlan start = *answer;
-      std::optional<CheckedPlan> refined;
+      const CheckedPlan start = *current;
+      std::vector<CheckedPlan> refined;
       MethodOutcome next = attempt(start, true, kShortBlendStages[stage], refine, &refined);
       // Only a converged refinement replaces the answer (a shorter last iterate of one that did not converge
       // would turn a converged answer into a fallback).
@@ -201,23 +210,23 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
       }
       add_attempt_cost(next.nlp, best.nlp);
       best = std::move(next);
-      answer = std::move(refined);
+      answers = std::move(refined);
     }
     return best;
   }
-  // The checked plans of the full formulation's last points (and `answer`, the first run's): the fallback's answer may be one.
-  std::optional<CheckedPlan> full_answer, unscaled_answer;
+  // The checked plans of the full formulation's points (and `answers`, the first run's): the fallback's answer may be one.
+  std::vector<CheckedPlan> full_answers, unscaled_answers;
   if (restricted_parts > 0) {
     const SolveOptions rest = remaining_options();
     if (rest.max_solve_time <= 0.0) return best;
-    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest, &full_answer));
+    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest, &full_answers));
   }
   if (best.termination == Termination::fallback && rescaled) {
     // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
     // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
     const SolveOptions rest = remaining_options();
     if (rest.max_solve_time <= 0.0) return best;
-    best = shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest, &unscaled_answer));
+    best = shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest, &unscaled_answers));
   }
   if (best.termination != Termination::fallback) return best;
   // A segment far shorter than its speeds' scale has a length row whose rounding exceeds the constraint tolerance,
@@ -225,8 +234,8 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   // runs again from it with the segments whose rows it cannot resolve coasting (docs/blend-opt.md, "Unresolvable
   // length rows").
   const CheckedPlan* last = nullptr;
-  for (const std::optional<CheckedPlan>* candidate : {&answer, &full_answer, &unscaled_answer})
-    if (*candidate && (*candidate)->checked.duration == best.trajectory.duration()) last = &**candidate;
+  for (const std::vector<CheckedPlan>* candidates : {&answers, &full_answers, &unscaled_answers})
+    if (const CheckedPlan* plan = plan_of(*candidates, best.trajectory.duration())) last = plan;
   if (!last && warm->checked.duration == best.trajectory.duration()) last = &*warm;
   if (!last) return best;
   const BlendNlp at_last(problem, last->plan);

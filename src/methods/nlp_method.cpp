@@ -36,6 +36,12 @@ constexpr double kTimeLimitSeconds = 0.25;
 constexpr double kClaimedFeasibility = 1e-6;
 // NlpSolver::automatic takes SLSQP from a near-optimal start up to this many variables (blend-opt: 12 waypoints).
 constexpr int kSlsqpAutomaticVariableLimit = 60;
+// Where Ipopt's run under NlpSolver::automatic ends without the method's own answer, SLSQP from the same warm start
+// gives a second opinion on NLPs of up to this many variables (blend-opt: about 100 waypoints), where its dense
+// subproblems take seconds at most. On the seed-10 soak's blend-opt fallbacks (tolerances of 1e-10 to 1e-8 rad,
+// Ipopt at local optima 0.1-1.2 % longer than the warm start after 812-3,850 iterations) SLSQP's answer was shorter
+// than the warm start on 2 of 3 (docs/blend-opt.md).
+constexpr int kSecondOpinionVariableLimit = 500;
 
 // How far x lies off the NLP's variable and constraint bounds: empty when within kClaimedFeasibility,
 // else the worst variable or constraint and by how much.
@@ -185,24 +191,55 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
       return std::nullopt;
     }
   };
+  // Why a run's answer is not the method's own (empty when it is), as the fallback's status says it; `rejected`
+  // must still be that run's.
+  const auto shortfall = [&](const GuardedRun& candidate, const std::optional<CheckedTrajectory>& point,
+                             const std::string& solver) -> std::string {
+    if (!candidate.run.converged)
+      return solver + (candidate.distrust.empty() ? " returned " + candidate.run.status : " " + candidate.distrust);
+    if (!point) return solver + " converged, but its solution fails the checks: " + rejected;
+    if (point->duration > warm.duration * (1.0 + kDurationRoundingSlack))
+      return solver + " converged to a local optimum (" + std::to_string(point->duration) +
+             " s) longer than the warm start (" + std::to_string(warm.duration) + " s)";
+    return {};
+  };
   const auto started = std::chrono::steady_clock::now();
+  const auto time_left = [&] {
+    SolveOptions remaining = options;
+    remaining.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return remaining;
+  };
+  const bool automatic = options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic;
   GuardedRun guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
   std::optional<CheckedTrajectory> solved = checked_point(guarded.run);
   double solve_time_ms = guarded.run.solve_time_ms;
-  // max_solve_time bounds both runs of NlpSolver::automatic together: Ipopt gets what SLSQP left, if anything.
-  SolveOptions remaining = options;
-  remaining.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic && backend != &ipopt_backend() &&
-      remaining.max_solve_time > 0.0 &&
+  const bool slsqp_ran = backend == &nlopt_backend();
+  // max_solve_time bounds all runs of NlpSolver::automatic together: each gets what the ones before left.
+  if (automatic && slsqp_ran && time_left().max_solve_time > 0.0 &&
       !(guarded.run.converged && solved && solved->duration <= warm.duration * (1.0 + kSlsqpAnswerSlack))) {
     backend = &ipopt_backend();  // SLSQP did not deliver the method's own answer
-    guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, remaining);
+    guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, time_left());
     solved = checked_point(guarded.run);
     solve_time_ms += guarded.run.solve_time_ms;
   }
+  std::string why = shortfall(guarded, solved, backend->name());
+  if (!why.empty() && automatic && !slsqp_ran && parts.nlp->variable_count() <= kSecondOpinionVariableLimit &&
+      time_left().max_solve_time > 0.0) {
+    GuardedRun second = run_solver(nlopt_backend(), parts, start, options.warm_start, near_optimal, time_left());
+    std::optional<CheckedTrajectory> second_point = checked_point(second.run);
+    solve_time_ms += second.run.solve_time_ms;
+    if (std::string second_why = shortfall(second, second_point, nlopt_backend().name()); second_why.empty()) {
+      backend = &nlopt_backend();
+      guarded = std::move(second);
+      solved = std::move(second_point);
+      why.clear();
+    } else {
+      why += "; then " + second_why;
+      if (!second.run.converged && second_point && second_point->duration < warm.duration) warm = std::move(*second_point);
+    }
+  }
   const NlpRun& run = guarded.run;
-  const std::string solver = backend->name();
-  statistics.solver = solver;
+  statistics.solver = backend->name();
   statistics.iterations = run.iterations;
   (options.warm_start ? statistics.warm_iterations : statistics.cold_iterations) = run.iterations;
   (options.warm_start ? statistics.warm_solve_time_ms : statistics.cold_solve_time_ms) = solve_time_ms;
@@ -212,14 +249,10 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
     statistics.cold_solve_time_ms = cold.solve_time_ms;
   }
 
-  if (!run.converged) {
-    if (solved && solved->duration < warm.duration) warm = std::move(*solved);
-    return fallback(solver + (guarded.distrust.empty() ? " returned " + run.status : " " + guarded.distrust));
+  if (!why.empty()) {
+    if (!run.converged && solved && solved->duration < warm.duration) warm = std::move(*solved);
+    return fallback(why);
   }
-  if (!solved) return fallback(solver + " converged, but its solution fails the checks: " + rejected);
-  if (solved->duration > warm.duration * (1.0 + kDurationRoundingSlack))
-    return fallback(solver + " converged to a local optimum (" + std::to_string(solved->duration) +
-                    " s) longer than the warm start (" + std::to_string(warm.duration) + " s)");
   if (warm.duration < solved->duration) solved = std::move(warm);
   return outcome_of(Termination::success, "ok", std::move(*solved), statistics);
 }

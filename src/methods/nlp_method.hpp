@@ -10,6 +10,10 @@
 //   - NlpSolver::automatic: when SLSQP was taken and did not converge to a passing point no longer than the
 //     warm start, Ipopt runs from the same start and its run counts (NlpStatistics::solver names the back-end);
 //     an injected SolveOptions::nlp_backend runs alone, without that retry;
+//   - NlpSolver::automatic: when Ipopt's run does not deliver the method's own answer on an NLP small enough for
+//     SLSQP's dense subproblems, SLSQP gives a second opinion from the same warm start; its converged, passing
+//     answer no longer than the warm start is the method's ("ok", NlpStatistics::solver "nlopt"), else the
+//     fallback's status says how both ended ("fallback: ipopt returned ...; then nlopt ...");
 //   - it did not converge: the warm start, or the repaired point when that passes and is shorter,
 //     "fallback: <solver> returned <solver status>".
 // The solver's word is not taken on trust: a run that throws, overruns the time limit, returns a point of the
