@@ -108,7 +108,7 @@ void add_solve_command(CLI::App& app, int& exit_status) {
   command->add_option("--samples", arguments->samples_path, "Write samples as CSV: t,q0..,qd0..,qdd0..");
   command->add_option("--dt", arguments->time_step, "Sample period [s] of --samples")->capture_default_str();
   command->add_option("--solver", arguments->solver,
-                      "NLP back-end (auto: SLSQP on small problems from a near-optimal start, else Ipopt, with SLSQP's second opinion where Ipopt falls back on up to 500 variables)")
+                      "NLP back-end (auto: SLSQP on small problems from a near-optimal start, else Ipopt, with SLSQP's second opinion where Ipopt falls back on up to 500 variables, except in spline-opt)")
       ->check(CLI::IsMember({"auto", "ipopt", "nlopt"}))
       ->capture_default_str();
   command->add_option("--max-iterations", arguments->max_iterations, "NLP iteration limit")->capture_default_str();

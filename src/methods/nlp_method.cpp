@@ -223,7 +223,8 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
     solve_time_ms += guarded.run.solve_time_ms;
   }
   std::string why = shortfall(guarded, solved, backend->name());
-  if (!why.empty() && automatic && !slsqp_ran && parts.nlp->variable_count() <= kSecondOpinionVariableLimit &&
+  if (!why.empty() && automatic && !slsqp_ran && parts.slsqp_second_opinion &&
+      parts.nlp->variable_count() <= kSecondOpinionVariableLimit &&
       time_left().max_solve_time > 0.0) {
     GuardedRun second = run_solver(nlopt_backend(), parts, start, options.warm_start, near_optimal, time_left());
     std::optional<CheckedTrajectory> second_point = checked_point(second.run);

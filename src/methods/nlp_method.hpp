@@ -11,7 +11,8 @@
 //     warm start, Ipopt runs from the same start and its run counts (NlpStatistics::solver names the back-end);
 //     an injected SolveOptions::nlp_backend runs alone, without that retry;
 //   - NlpSolver::automatic: when Ipopt's run does not deliver the method's own answer on an NLP small enough for
-//     SLSQP's dense subproblems, SLSQP gives a second opinion from the same warm start; its converged, passing
+//     SLSQP's dense subproblems (and the method allows it: NlpMethodParts::slsqp_second_opinion), SLSQP gives a
+//     second opinion from the same warm start; its converged, passing
 //     answer no longer than the warm start is the method's ("ok", NlpStatistics::solver "nlopt"), else the
 //     fallback's status says how both ended ("fallback: ipopt returned ...; then nlopt ...");
 //   - it did not converge: the warm start, or the repaired point when that passes and is shorter,
@@ -62,6 +63,8 @@ struct NlpMethodParts {
   /// The warm start is believed to be within a small fraction of the optimum with the right active set: the
   /// solver may start as from there (NlpRunOptions::near_optimal_start), and NlpSolver::automatic may take SLSQP.
   bool near_optimal_start = false;
+  /// Whether NlpSolver::automatic may ask SLSQP for a second opinion where Ipopt's run falls back (see above).
+  bool slsqp_second_opinion = true;
   /// The solver's point as a trajectory that passed the exact check, or nothing and why not.
   std::function<std::optional<CheckedTrajectory>(std::span<const double> solution, std::string& why)> checked_solution;
 };

@@ -207,6 +207,9 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
     parts.constant_jacobian_regularization = constant_jacobian_regularization;
+    // SLSQP on this NLP took 13.4 s at 10 waypoints and ended 2.2 % longer (docs/performance.md, session 6): no
+    // second opinion from it.
+    parts.slsqp_second_opinion = false;
     parts.checked_solution = [&problem, &layout, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
       // The solver's durations and extra knots, re-solved exactly through the waypoints.
       const Eigen::MatrixXd extra_positions = formulation.extra_knot_positions(x);
