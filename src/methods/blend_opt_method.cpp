@@ -72,18 +72,19 @@ std::optional<CheckedPlan> check_plan(const Problem& problem, const BlendedPlan&
   return CheckedPlan{plan, std::move(*checked), false};
 }
 
-// The best of the closed-form plans of the family: law 3(b) with constant segment speeds (the method `blend`),
-// law 3(b) with ramped segments (usually much shorter), the forward-backward plan where most of its segments
-// coast (kNearOptimalCoastingShare), and the stop-at-every-corner plan. Candidates are built and checked
-// shortest first (by plan_duration), and only until one passes.
-std::optional<CheckedPlan> best_warm_start(const Problem& problem, std::string& why) {
-  struct Candidate {
-    double duration;
-    BlendedPlan plan;
-    bool near_optimal;
-  };
-  std::vector<Candidate> candidates;
-  std::string reasons;
+// A closed-form plan of the family with its plan_duration; `near_optimal`: the forward-backward plan.
+struct WarmStartCandidate {
+  double duration;
+  BlendedPlan plan;
+  bool near_optimal;
+};
+
+// The closed-form plans of the family that are consistent, shortest first (by plan_duration): law 3(b) with
+// constant segment speeds (the method `blend`), law 3(b) with ramped segments (usually much shorter), the
+// forward-backward plan where most of its segments coast (kNearOptimalCoastingShare), and the
+// stop-at-every-corner plan. `reasons` collects why the others were left out.
+std::vector<WarmStartCandidate> warm_start_candidates(const Problem& problem, std::string& reasons) {
+  std::vector<WarmStartCandidate> candidates;
   auto add = [&](const char* name, auto&& make, bool near_optimal = false) {
     try {
       BlendedPlan plan = make();
@@ -99,16 +100,7 @@ std::optional<CheckedPlan> best_warm_start(const Problem& problem, std::string& 
   add("blend law, ramped segments", [&] { return parabolic_blend_plan(problem, SegmentSpeeds::ramped); });
   add("blend law, forward-backward", [&] { return parabolic_blend_plan(problem, SegmentSpeeds::forward_backward); }, true);
   std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.duration < b.duration; });
-  for (const Candidate& candidate : candidates) {
-    std::string rejected;
-    if (std::optional<CheckedPlan> checked = check_plan(problem, candidate.plan, rejected)) {
-      checked->near_optimal = candidate.near_optimal;
-      return checked;
-    }
-    reasons += rejected + "; ";
-  }
-  why = reasons;
-  return std::nullopt;
+  return candidates;
 }
 
 // The last of the checked plans whose trajectory lasts `duration` (an outcome's answer is one of them), or null.
@@ -129,12 +121,9 @@ MethodOutcome shorter_outcome(MethodOutcome first, MethodOutcome second) {
   return std::move(used);
 }
 
-}  // namespace
-
-MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options) {
-  std::string why;
-  std::optional<CheckedPlan> warm = best_warm_start(problem, why);
-  if (!warm) return method_failure("no feasible warm start: " + why);
+// blend-opt from the warm start `warm`, whose trajectory may still be unchecked (no check): then the answer is that
+// trajectory exactly when the returned outcome has no check either.
+MethodOutcome solve_from(const Problem& problem, const CheckedPlan& warm, const SolveOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   auto remaining_options = [&] {
     SolveOptions remaining = options;
@@ -190,7 +179,7 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   // Short blend corners and coasting segments first (kShortBlendStages); when that run falls back, the full
   // formulation as well.
   std::vector<CheckedPlan> answers;
-  MethodOutcome best = attempt(*warm, true, kShortBlendStages[0], options, &answers);
+  MethodOutcome best = attempt(warm, true, kShortBlendStages[0], options, &answers);
   if (restricted_parts > 0 && best.termination == Termination::success) {
     // Refinements, each from the best answer so far, with fewer corners and segments restricted.
     for (std::size_t stage = 1; stage < std::size(kShortBlendStages); ++stage) {
@@ -219,14 +208,14 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   if (restricted_parts > 0) {
     const SolveOptions rest = remaining_options();
     if (rest.max_solve_time <= 0.0) return best;
-    best = shorter_outcome(std::move(best), attempt(*warm, true, 0.0, rest, &full_answers));
+    best = shorter_outcome(std::move(best), attempt(warm, true, 0.0, rest, &full_answers));
   }
   if (best.termination == Termination::fallback && rescaled) {
     // A rescaled run that falls back is repeated without the rescaling, whose iterates end elsewhere: its last
     // point was sometimes the shorter fallback (docs/blend-opt.md). The shorter answer is returned.
     const SolveOptions rest = remaining_options();
     if (rest.max_solve_time <= 0.0) return best;
-    best = shorter_outcome(std::move(best), attempt(*warm, false, 0.0, rest, &unscaled_answers));
+    best = shorter_outcome(std::move(best), attempt(warm, false, 0.0, rest, &unscaled_answers));
   }
   if (best.termination != Termination::fallback) return best;
   // A segment far shorter than its speeds' scale has a length row whose rounding exceeds the constraint tolerance,
@@ -236,7 +225,7 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   const CheckedPlan* last = nullptr;
   for (const std::vector<CheckedPlan>* candidates : {&answers, &full_answers, &unscaled_answers})
     if (const CheckedPlan* plan = plan_of(*candidates, best.trajectory.duration())) last = plan;
-  if (!last && warm->checked.duration == best.trajectory.duration()) last = &*warm;
+  if (!last && warm.checked.duration == best.trajectory.duration()) last = &warm;
   if (!last) return best;
   const BlendNlp at_last(problem, last->plan);
   const std::vector<char> unresolved = at_last.segments_unresolved_at(at_last.variables_from_plan(last->plan));
@@ -249,6 +238,45 @@ MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options)
   add_attempt_cost(continued.nlp, best.nlp);
   continued.nlp.warm_start_duration = best.nlp.warm_start_duration;
   return continued;
+}
+
+}  // namespace
+
+// The shortest candidate is tried first without its exact check, which waits until its trajectory would be
+// returned: most often the NLP's own, checked answer is (at 10 waypoints the check is 6 % of a solve). Should the
+// shortest candidate be returned and fail, the method starts over from the first candidate that passes, as it
+// did before (the result is the same whenever the shortest candidate passes).
+MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options) {
+  std::string why;
+  const std::vector<WarmStartCandidate> candidates = warm_start_candidates(problem, why);
+  if (candidates.empty()) return method_failure("no feasible warm start: " + why);
+  std::optional<Trajectory> shortest;
+  try {
+    shortest = build_trajectory(problem, candidates.front().plan);
+  } catch (const std::exception& error) {
+    why += std::string(error.what()) + "; ";
+  }
+  if (shortest) {
+    const double duration = shortest->duration();
+    const CheckedPlan unchecked{candidates.front().plan, {std::move(*shortest), duration, std::nullopt}, candidates.front().near_optimal};
+    MethodOutcome outcome = solve_from(problem, unchecked, options);
+    if (outcome.check) return outcome;  // the NLP's answer, checked
+    std::string rejected;
+    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return outcome.trajectory; }, rejected)) {
+      outcome.check = std::move(checked->check);
+      return outcome;
+    }
+    why += rejected + "; ";
+  }
+  for (std::size_t c = 1; c < candidates.size(); ++c) {
+    std::string rejected;
+    if (std::optional<CheckedPlan> checked = check_plan(problem, candidates[c].plan, rejected)) {
+      checked->near_optimal = candidates[c].near_optimal;
+      return solve_from(problem, *checked, options);
+    }
+    why += rejected + "; ";
+  }
+  return method_failure("no feasible warm start: " + why);
 }
 
 }  // namespace toptraj::detail
