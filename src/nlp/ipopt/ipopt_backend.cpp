@@ -302,7 +302,9 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(const NlpRunOptions& op
     app->Options()->SetNumericValue("derivative_test_tol", 1e-5);
     app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) return nullptr;
+  // "": no options file. Ipopt would otherwise read ./ipopt.opt, and a stray one in the caller's working
+  // directory would change every run of the process.
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) return nullptr;
   return app;
 }
 
