@@ -38,9 +38,9 @@ constexpr double kClaimedFeasibility = 1e-6;
 constexpr int kSlsqpAutomaticVariableLimit = 60;
 // Where Ipopt's run under NlpSolver::automatic ends without the method's own answer, SLSQP from the same warm start
 // gives a second opinion on NLPs of up to this many variables (blend-opt: about 100 waypoints), where its dense
-// subproblems take seconds at most. On the seed-10 soak's blend-opt fallbacks (tolerances of 1e-10 to 1e-8 rad,
-// Ipopt at local optima 0.1-1.2 % longer than the warm start after 812-3,850 iterations) SLSQP's answer was shorter
-// than the warm start on 2 of 3 (docs/blend-opt.md).
+// subproblems take seconds at most. SLSQP answered 4 of the 5 local optima of blend-opt's seed-10 soak (tolerances
+// of 1e-10 to 2e-8 rad, where Ipopt ended 0.03-1.2 % longer than the warm start after hundreds to thousands of
+// iterations) and 2 of trapezoid-opt's 6 fallbacks of seed 8 (docs/reliability.md, session 10).
 constexpr int kSecondOpinionVariableLimit = 500;
 
 // How far x lies off the NLP's variable and constraint bounds: empty when within kClaimedFeasibility,
