@@ -8,13 +8,18 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "../bench/arm_walk.hpp"
 #include "laws/waypoint_velocity_timing.hpp"
 #include "methods/method_registry.hpp"
 #include "methods/waypoints_within_tolerance.hpp"
+#include "nlp/ipopt/blas_idamax.hpp"
+#include "nlp/ipopt/ipopt_backend.hpp"
+#include "nlp/trapezoid_nlp.hpp"
 #include "test_support.hpp"
 #include "toptraj/problem_file.hpp"
 #include "toptraj/bang_coast_bang.hpp"
@@ -264,6 +269,60 @@ TEST(TrapezoidOpt, ARunThatWanderedIsRetriedWithTheAdaptiveBarrierUpdate) {
   EXPECT_EQ(result.termination, Termination::success) << result.status;
   EXPECT_NEAR(result.trajectory.duration(), 93.568047297, 1e-7);
   EXPECT_GT(result.nlp.iterations, 200) << "both attempts' iterations";
+}
+
+// Ipopt's backend with every run's options recorded.
+class OptionRecordingBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      runs_.push_back(options);
+    }
+    return detail::ipopt_backend().solve(nlp, start, options);
+  }
+  std::vector<NlpRunOptions> runs() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return runs_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::vector<NlpRunOptions> runs_;
+};
+
+// NlpRunOptions::fast_step_computation: Ipopt takes its search directions without the KKT system's residuals
+// (whose max-norms go through idamax_, blas_idamax.hpp), in the same iterations and to the same point; trapezoid-opt
+// asks for it on every run (docs/performance.md, "Session 11").
+TEST(TrapezoidOpt, SearchDirectionsWithoutKktResiduals) {
+  const Problem walk = bench::arm_walk(10, 1);
+  const TrapezoidNlp nlp(walk);
+  const Eigen::MatrixXd stop = stop_waypoint_velocities(walk);
+  const std::vector<double> start = nlp.variables_from_timing(stop, time_waypoint_velocities(walk, stop));
+  NlpRunOptions options;
+  options.warm_start = true;
+  options.unpivoted_kkt_factorization = true;
+  std::vector<NlpRun> runs;
+  std::vector<long long> max_norms;
+  for (bool fast : {false, true}) {
+    options.fast_step_computation = fast;
+    const long long before = detail::blas_idamax_calls();
+    runs.push_back(detail::ipopt_backend().solve(nlp, start, options));
+    max_norms.push_back(detail::blas_idamax_calls() - before);
+    ASSERT_TRUE(runs.back().converged) << runs.back().status;
+  }
+  EXPECT_EQ(runs[1].iterations, runs[0].iterations);
+  EXPECT_NEAR(nlp.objective(runs[1].solution), nlp.objective(runs[0].solution), 1e-12 * nlp.objective(runs[0].solution));
+  EXPECT_LT(max_norms[1], max_norms[0]) << "the residuals' max-norms were still taken";
+
+  const OptionRecordingBackend recording;
+  SolveOptions solve_options;
+  solve_options.nlp_backend = &recording;
+  solve_ok(walk, solve_options);
+  const std::vector<NlpRunOptions> asked = recording.runs();
+  ASSERT_FALSE(asked.empty());
+  for (const NlpRunOptions& run : asked) EXPECT_TRUE(run.fast_step_computation);
 }
 
 TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {

@@ -87,6 +87,7 @@ GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, co
   run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
   run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
   run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
+  run_options.fast_step_computation = parts.fast_step_computation;
   run_options.max_iterations = options.max_iterations;
   run_options.max_solve_time = options.max_solve_time;
   GuardedRun guarded;

@@ -60,6 +60,7 @@ struct NlpMethodParts {
   bool unpivoted_kkt_factorization = false;  ///< NlpRunOptions::unpivoted_kkt_factorization for every run
   bool accept_unpivoted_stall = false;       ///< NlpRunOptions::accept_unpivoted_stall for every run
   bool constant_jacobian_regularization = false;  ///< NlpRunOptions::constant_jacobian_regularization for every run
+  bool fast_step_computation = false;  ///< NlpRunOptions::fast_step_computation for every run
   /// The warm start is believed to be within a small fraction of the optimum with the right active set: the
   /// solver may start as from there (NlpRunOptions::near_optimal_start), and NlpSolver::automatic may take SLSQP.
   bool near_optimal_start = false;

@@ -95,6 +95,10 @@ MethodOutcome solve_from(const Problem& problem, const TimedVelocities& start, c
       // monotone run on both short-next-to-long problems to another optimum, 2.5 % longer, after 133 iterations;
       // the retry of a run that wandered (kWanderingIterations) finds MUMPS' one (docs/trapezoid-opt.md).
       parts.unpivoted_kkt_factorization = true;
+      // Ipopt takes its search directions without the KKT residuals: 13 % of the instructions of a 1,000-waypoint
+      // walk, the same iterations on every walk and answers within 1e-9 on the bundled sets and 324 generated
+      // problems (docs/performance.md, "Session 11").
+      parts.fast_step_computation = true;
       parts.checked_solution = [&problem, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
         // The closed form re-times the solver's waypoint velocities: each segment as short as they allow.
         return checked_trajectory(problem, [&] {

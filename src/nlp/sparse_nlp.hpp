@@ -69,6 +69,10 @@ struct NlpRunOptions {
   /// jacobian_regularization_exponent 0 for those runs. Set only where measured to give the same answers to 1e-9
   /// (docs/performance.md: spline-opt's exact run; its stall at 1,000 waypoints is gone).
   bool constant_jacobian_regularization = false;
+  /// Ipopt: take each search direction from the factorization as it comes, without computing the KKT system's
+  /// residuals to decide on iterative refinement (Ipopt's fast_step_computation). Set only where measured to give
+  /// the same answers to 1e-9 (docs/performance.md: trapezoid-opt, 13 % of a 1,000-waypoint solve).
+  bool fast_step_computation = false;
 };
 
 /// What one solver run returned.

@@ -289,6 +289,8 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, Kkt
   // default exponent 0.25 otherwise.
   list.SetNumericValue("jacobian_regularization_exponent",
                        options.constant_jacobian_regularization && kkt_solver == KktSolver::suitesparse_ldl ? 0.0 : 0.25);
+  // NlpRunOptions::fast_step_computation: no residuals of the KKT system, so no iterative refinement on their account.
+  list.SetStringValue("fast_step_computation", options.fast_step_computation ? "yes" : "no");
 }
 
 // A fresh application with the fixed options, initialized; null when Ipopt rejects the options.
