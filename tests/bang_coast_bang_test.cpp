@@ -465,5 +465,30 @@ TEST(BangCoastBang, StretchedProfileAtTheMinimumIsTheMinimumTimeProfile) {
   }
 }
 
+// Profiles that share a duration only to within profiles_to_trajectory()'s slack (1e-12 of it, as joints
+// synchronized by a numerical search can): joint 1 lasts 5e-13 s longer than joint 0 and ends with a 1e-13-s ramp.
+// Its last piece must be that ramp. Its phase was found against the profile's own switch times, which lie past
+// the shared duration's breakpoints, and the ramp came out as a coast.
+TEST(ProfilesToTrajectory, ALastRampShorterThanTheDurationsSlackStaysARamp) {
+  constexpr double kLastRamp = 1e-13, kLonger = 5e-13;
+  BangCoastBangProfile coasting;  // 1 rad at 1 rad/s in 1 s
+  coasting.phase_durations = {0.0, 1.0, 0.0};
+  coasting.phase_start_times = {0.0, 0.0, 1.0, 1.0};
+  coasting.phase_start_positions = {0.0, 0.0, 1.0, 1.0};
+  coasting.phase_start_velocities = {1.0, 1.0, 1.0, 1.0};
+  BangCoastBangProfile ramping;  // ramps at 1 rad/s^2 to 0.5 rad/s, coasts, and ramps on for kLastRamp
+  const double coast = 0.5 + kLonger - kLastRamp;
+  ramping.phase_durations = {0.5, coast, kLastRamp};
+  ramping.phase_accelerations = {1.0, 0.0, 1.0};
+  ramping.phase_start_times = {0.0, 0.5, 0.5 + coast, 1.0 + kLonger};
+  ramping.phase_start_velocities = {0.0, 0.5, 0.5, 0.5 + kLastRamp};
+  ramping.phase_start_positions = {0.0, 0.125, 0.125 + 0.5 * coast, 0.125 + 0.5 * coast + 0.5 * kLastRamp};
+  const std::vector<BangCoastBangProfile> profiles{coasting, ramping};
+  const Trajectory trajectory = profiles_to_trajectory(profiles, Eigen::VectorXd::Zero(2));
+  const int last = trajectory.piece_count() - 1;
+  EXPECT_NEAR(trajectory.piece_duration(last), kLastRamp, 1e-15);
+  EXPECT_EQ(2.0 * trajectory.piece_coefficients(last)(1, 2), 1.0);  // the ramp's acceleration, not a coast's 0
+}
+
 }  // namespace
 }  // namespace toptraj

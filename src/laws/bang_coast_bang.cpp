@@ -85,8 +85,12 @@ double piece_duration(const Breakpoint& start, const Breakpoint& end) {
 // Evaluated forward, it missed that state by its acceleration times the rounding of the breakpoints' times, and
 // stepped over a velocity limit that it ends at by 1 + 5.6e-7 of it (soak, seed 9, problem 107899, a 2.6e-8-s
 // ramp at 2.8e5 s).
-ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Breakpoint& start, double middle) {
-  const int phase = middle < profile.phase_start_times[1] ? 0 : (middle < profile.phase_start_times[2] ? 1 : 2);
+ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Breakpoint& start, double middle,
+                                  double duration) {
+  // The phase, against the same switch times that the breakpoints have (profiles_to_trajectory()).
+  const double first_switch = std::clamp(profile.phase_start_times[1], 0.0, duration);
+  const double last_switch = duration - std::clamp(profile.phase_durations[2], 0.0, duration);
+  const int phase = middle < first_switch ? 0 : (middle < last_switch ? 1 : 2);
   const double acceleration = profile.phase_accelerations[phase];
   if (!start.to_go_is_exact || phase == 0) {
     ProfileState state = profile_state_at(profile, start.time);
@@ -139,7 +143,7 @@ Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles
     if (piece_length <= negligible) continue;
     const double middle = 0.5 * (piece_start.time + piece_end.time);
     for (int joint = 0; joint < joint_count; ++joint) {
-      const ProfileState start = state_at_piece_start(profiles[joint], piece_start, middle);
+      const ProfileState start = state_at_piece_start(profiles[joint], piece_start, middle, duration);
       position(joint) = start_positions(joint) + start.position;
       velocity(joint) = start.velocity;
       acceleration(joint) = start.acceleration;
