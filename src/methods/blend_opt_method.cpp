@@ -62,12 +62,15 @@ double coasting_share(const Problem& problem, const BlendedPlan& plan) {
 }
 
 // The plan's trajectory when the plan is consistent and the trajectory passes the exact check, else why not.
+// The plan's trajectory; throws std::invalid_argument when the plan is inconsistent.
+Trajectory trajectory_of_plan(const Problem& problem, const BlendedPlan& plan) {
+  if (std::string inconsistent = plan_inconsistency(problem, plan); !inconsistent.empty())
+    throw std::invalid_argument(inconsistent);
+  return build_trajectory(problem, plan);
+}
+
 std::optional<CheckedPlan> check_plan(const Problem& problem, const BlendedPlan& plan, std::string& why) {
-  std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] {
-    if (std::string inconsistent = plan_inconsistency(problem, plan); !inconsistent.empty())
-      throw std::invalid_argument(inconsistent);
-    return build_trajectory(problem, plan);
-  }, why);
+  std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return trajectory_of_plan(problem, plan); }, why);
   if (!checked) return std::nullopt;
   return CheckedPlan{plan, std::move(*checked), false};
 }
@@ -242,41 +245,17 @@ MethodOutcome solve_from(const Problem& problem, const CheckedPlan& warm, const 
 
 }  // namespace
 
-// The shortest candidate is tried first without its exact check, which waits until its trajectory would be
-// returned: most often the NLP's own, checked answer is (at 10 waypoints the check is 6 % of a solve). Should the
-// shortest candidate be returned and fail, the method starts over from the first candidate that passes, as it
-// did before (the result is the same whenever the shortest candidate passes).
+// From the first warm-start candidate that passes the exact check, the shortest tried without it
+// (solve_from_first_passing_candidate(): at 10 waypoints the check is 6 % of a solve).
 MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options) {
   std::string why;
   const std::vector<WarmStartCandidate> candidates = warm_start_candidates(problem, why);
-  if (candidates.empty()) return method_failure("no feasible warm start: " + why);
-  std::optional<Trajectory> shortest;
-  try {
-    shortest = build_trajectory(problem, candidates.front().plan);
-  } catch (const std::exception& error) {
-    why += std::string(error.what()) + "; ";
-  }
-  if (shortest) {
-    const double duration = shortest->duration();
-    const CheckedPlan unchecked{candidates.front().plan, {std::move(*shortest), duration, std::nullopt}, candidates.front().near_optimal};
-    MethodOutcome outcome = solve_from(problem, unchecked, options);
-    if (outcome.check) return outcome;  // the NLP's answer, checked
-    std::string rejected;
-    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return outcome.trajectory; }, rejected)) {
-      outcome.check = std::move(checked->check);
-      return outcome;
-    }
-    why += rejected + "; ";
-  }
-  for (std::size_t c = 1; c < candidates.size(); ++c) {
-    std::string rejected;
-    if (std::optional<CheckedPlan> checked = check_plan(problem, candidates[c].plan, rejected)) {
-      checked->near_optimal = candidates[c].near_optimal;
-      return solve_from(problem, *checked, options);
-    }
-    why += rejected + "; ";
-  }
-  return method_failure("no feasible warm start: " + why);
+  return solve_from_first_passing_candidate(
+      problem, candidates.size(), [&](std::size_t c) { return trajectory_of_plan(problem, candidates[c].plan); },
+      [&](std::size_t c, CheckedTrajectory warm, const SolveOptions& run_options) {
+        return solve_from(problem, {candidates[c].plan, std::move(warm), candidates[c].near_optimal}, run_options);
+      },
+      options, why);
 }
 
 }  // namespace toptraj::detail

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <exception>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -257,6 +259,40 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
   }
   if (warm.duration < solved->duration) solved = std::move(warm);
   return outcome_of(Termination::success, "ok", std::move(*solved), statistics);
+}
+
+MethodOutcome solve_from_first_passing_candidate(
+    const Problem& problem, std::size_t candidate_count, const std::function<Trajectory(std::size_t candidate)>& trajectory_of,
+    const std::function<MethodOutcome(std::size_t candidate, CheckedTrajectory warm, const SolveOptions& options)>& solve_from,
+    const SolveOptions& options, std::string why) {
+  if (candidate_count == 0) return method_failure("no feasible warm start: " + why);
+  const auto started = std::chrono::steady_clock::now();
+  std::optional<Trajectory> shortest;
+  try {
+    shortest = trajectory_of(0);
+  } catch (const std::exception& error) {
+    why += std::string(error.what()) + "; ";
+  }
+  if (shortest) {
+    const double duration = shortest->duration();
+    MethodOutcome outcome = solve_from(0, {std::move(*shortest), duration, std::nullopt}, options);
+    if (outcome.check) return outcome;  // the NLP's answer, checked
+    std::string rejected;
+    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return outcome.trajectory; }, rejected)) {
+      outcome.check = std::move(checked->check);
+      return outcome;
+    }
+    why += rejected + "; ";
+  }
+  SolveOptions rest = options;
+  rest.max_solve_time = std::max(0.0, rest.max_solve_time - std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  for (std::size_t c = 1; c < candidate_count; ++c) {
+    std::string rejected;
+    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return trajectory_of(c); }, rejected))
+      return solve_from(c, std::move(*checked), rest);
+    why += rejected + "; ";
+  }
+  return method_failure("no feasible warm start: " + why);
 }
 
 void add_attempt_cost(NlpStatistics& used, const NlpStatistics& other) {

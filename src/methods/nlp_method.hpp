@@ -82,6 +82,19 @@ const NlpBackend& nlp_backend(const SolveOptions& options, const SparseNlp& nlp,
 MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMethodParts()>& build_parts,
                              const SolveOptions& options);
 
+/// An NLP method from the first of its warm-start candidates, shortest first, that passes the exact check. The
+/// shortest is tried without its check, which waits until its trajectory would be returned (a fallback, or a start
+/// shorter than the answer): most often the NLP's own, checked answer is. Should the shortest be returned and fail,
+/// the method starts over from the first candidate that passes, within the time that is left of
+/// options.max_solve_time; the result is the same whenever the shortest candidate passes.
+/// `trajectory_of(c)` is candidate c's trajectory (it may throw); `solve_from(c, warm, options)` runs the method from
+/// candidate c, `warm` its trajectory (unchecked, without a check, for c = 0). `why` collects why candidates were
+/// left out, for the failure "no feasible warm start: ..." when none passes (or there are none).
+MethodOutcome solve_from_first_passing_candidate(
+    const Problem& problem, std::size_t candidate_count, const std::function<Trajectory(std::size_t candidate)>& trajectory_of,
+    const std::function<MethodOutcome(std::size_t candidate, CheckedTrajectory warm, const SolveOptions& options)>& solve_from,
+    const SolveOptions& options, std::string why);
+
 /// Adds the iterations and solve times of `other`, another attempt at the same problem, to `used`, the statistics
 /// of the attempt whose answer is returned, so that both attempts' cost is reported.
 void add_attempt_cost(NlpStatistics& used, const NlpStatistics& other);

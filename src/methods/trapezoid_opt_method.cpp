@@ -128,39 +128,18 @@ MethodOutcome solve_from(const Problem& problem, const TimedVelocities& start, c
   return std::move(used);
 }
 
-// trapezoid-opt on a problem whose every waypoint is passed exactly. The warm start is the first candidate that
-// passes the exact check; the shortest is tried first without its check, which waits until its trajectory is
-// returned: most often the NLP's own, checked answer is (at 1,000 waypoints the check costs 9 % of the solve).
-// Should the shortest candidate be returned and fail, the method starts over from the first candidate that passes.
+// trapezoid-opt on a problem whose every waypoint is passed exactly, from the first warm-start candidate that passes
+// the exact check, the shortest tried without it (solve_from_first_passing_candidate(): at 1,000 waypoints the
+// check costs 9 % of the solve).
 MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
   std::string why;
   const std::vector<TimedVelocities> candidates = warm_start_candidates(problem, why);
-  if (candidates.empty()) return method_failure("no feasible warm start: " + why);
-  std::optional<Trajectory> shortest;
-  try {
-    shortest = waypoint_velocity_trajectory(problem, candidates.front().timing);
-  } catch (const std::exception& error) {
-    why += std::string(error.what()) + "; ";
-  }
-  if (shortest) {
-    const double duration = shortest->duration();
-    MethodOutcome outcome = solve_from(problem, candidates.front(), {std::move(*shortest), duration, std::nullopt}, options);
-    if (outcome.check) return outcome;  // the NLP's answer, checked
-    std::string rejected;
-    if (std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return outcome.trajectory; }, rejected)) {
-      outcome.check = std::move(checked->check);
-      return outcome;
-    }
-    why += rejected + "; ";
-  }
-  for (std::size_t c = 1; c < candidates.size(); ++c) {
-    std::string rejected;
-    if (std::optional<CheckedTrajectory> checked = checked_trajectory(
-            problem, [&] { return waypoint_velocity_trajectory(problem, candidates[c].timing); }, rejected))
-      return solve_from(problem, candidates[c], *checked, options);
-    why += rejected + "; ";
-  }
-  return method_failure("no feasible warm start: " + why);
+  return solve_from_first_passing_candidate(
+      problem, candidates.size(), [&](std::size_t c) { return waypoint_velocity_trajectory(problem, candidates[c].timing); },
+      [&](std::size_t c, CheckedTrajectory warm, const SolveOptions& run_options) {
+        return solve_from(problem, candidates[c], warm, run_options);
+      },
+      options, why);
 }
 
 }  // namespace
