@@ -32,6 +32,7 @@ target_link_libraries(toptraj_soak PRIVATE toptraj_soak_support)
 target_link_libraries(soak_test PRIVATE toptraj_soak_support)
 target_link_libraries(blend_opt_small_tolerance_test PRIVATE toptraj_soak_support)
 target_link_libraries(nlp_second_opinion_test PRIVATE toptraj_soak_support)
+target_link_libraries(fixed_time_blend_test PRIVATE toptraj_soak_support)
 # The concurrency test again under ThreadSanitizer, in a build of its own (build-tsan/ beside the sources).
 add_test(NAME concurrency_test.thread_sanitizer COMMAND ${PROJECT_SOURCE_DIR}/scripts/sanitize.sh thread concurrency_test)
 set_tests_properties(concurrency_test.thread_sanitizer PROPERTIES LABELS long TIMEOUT 3600 RUN_SERIAL TRUE)

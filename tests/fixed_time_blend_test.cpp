@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "soak/soak_problems.hpp"
 #include "test_support.hpp"
 #include "toptraj/solve.hpp"
 #include "toptraj/trajectory_check.hpp"
@@ -292,6 +293,17 @@ TEST(FixedTimeBlend, RandomProblemsPassTheExactCheck) {
   }
   // The fallback to stopping everywhere is allowed but must stay rare.
   EXPECT_LE(stopped_everywhere, problems / 100) << stopped_everywhere << " of " << problems;
+}
+
+// Soak seed 9, problem 192109 (2 joints, 33 waypoints, tolerance 5.9e-8 rad): joint 1 runs at its velocity limit of
+// 3.3e-4 rad/s on every segment and ends at it, over 8.5e5 s, at positions of ~1e2 rad. Blends spanning 3e-5 rad
+// took their distance as a difference of such positions, and its rounding bent joint 1's velocity to 1 + 2.9e-9 of
+// the limit in the last one, with and without the stops: the method failed. The blend's distance is now its own.
+TEST(FixedTimeBlend, ShortBlendsFarFromTheOriginKeepAVelocityAtItsLimit) {
+  const Problem problem = soak::draw_soak_problem(9, 192109).problem;
+  const SolveResult result = solve(problem, "blend-fixed");
+  ASSERT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_LE(result.check.max_velocity_ratio, 1.0 + 1e-12);
 }
 
 }  // namespace

@@ -61,34 +61,21 @@ struct Plan {
   std::vector<char> dirty;          ///< per waypoint: something around it changed, re-check it next round
 };
 
-/// Quintic of eq. 22 per joint: position, velocity and acceleration given at both ends of [0, duration].
-PieceCoefficients quintic_piece(const Eigen::VectorXd& start_position, const Eigen::VectorXd& start_velocity,
-                                const Eigen::VectorXd& start_acceleration, const Eigen::VectorXd& end_position,
-                                const Eigen::VectorXd& end_velocity, const Eigen::VectorXd& end_acceleration,
-                                double duration) {
-  const Eigen::Index joints = start_position.size();
-  PieceCoefficients piece = PieceCoefficients::Zero(joints, kMaxPieceDegree + 1);
-  const double t = duration, t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
-  for (Eigen::Index j = 0; j < joints; ++j) {
-    const double distance = end_position(j) - start_position(j);
-    const double v0 = start_velocity(j), v1 = end_velocity(j);
-    const double a0 = start_acceleration(j), a1 = end_acceleration(j);
-    piece(j, 0) = start_position(j);
-    piece(j, 1) = v0;
-    piece(j, 2) = a0 / 2.0;
-    piece(j, 3) = (20.0 * distance - (8.0 * v1 + 12.0 * v0) * t - (3.0 * a0 - a1) * t2) / (2.0 * t3);
-    piece(j, 4) = (-30.0 * distance + (14.0 * v1 + 16.0 * v0) * t + (3.0 * a0 - 2.0 * a1) * t2) / (2.0 * t4);
-    piece(j, 5) = (12.0 * distance - 6.0 * (v1 + v0) * t - (a1 - a0) * t2) / (2.0 * t5);
-  }
-  return piece;
-}
-
-/// A blend from one constant velocity to another: the quintic of eq. 22 with zero end accelerations.
+/// A blend from one constant velocity to another over `duration`: the quintic of eq. 22 with zero accelerations at
+/// both ends over the distance such a blend covers, (v0 + v1) T / 2. Its velocity is the smoothstep
+/// v0 + (v1 - v0) (3 s^2 - 2 s^3), s = tau / T, so its coefficients follow from v1 - v0 alone. The distance is not
+/// taken as a difference of positions: far from the origin, over a short blend, that difference's rounding bent
+/// the velocity past a limit that both ends sit at (soak seed 9, problem 192109: positions of ~1e2 rad, blends
+/// of 3e-5 rad, 1 + 2.9e-9 of joint 1's limit).
 PieceCoefficients velocity_blend_piece(const Eigen::VectorXd& start_position, const Eigen::VectorXd& start_velocity,
-                                       const Eigen::VectorXd& end_position, const Eigen::VectorXd& end_velocity,
-                                       double duration) {
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(start_position.size());
-  return quintic_piece(start_position, start_velocity, zero, end_position, end_velocity, zero, duration);
+                                       const Eigen::VectorXd& end_velocity, double duration) {
+  PieceCoefficients piece = PieceCoefficients::Zero(start_position.size(), kMaxPieceDegree + 1);
+  const Eigen::VectorXd change = end_velocity - start_velocity;
+  piece.col(0) = start_position;
+  piece.col(1) = start_velocity;
+  piece.col(3) = change / (duration * duration);
+  piece.col(4) = -change / (2.0 * duration * duration * duration);
+  return piece;
 }
 
 std::array<double, kMaxPieceDegree + 1> joint_coefficients(const PieceCoefficients& piece, Eigen::Index joint) {
@@ -199,8 +186,7 @@ TimedPiece corner_piece(const Problem& problem, const Plan& plan, const std::vec
   const Eigen::VectorXd incoming = plan.speeds[waypoint - 1] * lines[waypoint - 1].direction;
   const Eigen::VectorXd outgoing = plan.speeds[waypoint] * lines[waypoint].direction;
   const Eigen::VectorXd corner = problem.waypoint(waypoint);
-  return {velocity_blend_piece(corner - incoming * half_time, incoming, corner + outgoing * half_time, outgoing,
-                               2.0 * half_time),
+  return {velocity_blend_piece(corner - incoming * half_time, incoming, outgoing, 2.0 * half_time),
           2.0 * half_time, {incoming, outgoing}};
 }
 
@@ -209,8 +195,9 @@ TimedPiece arrival_piece(const Problem& problem, const Plan& plan, const std::ve
   const Line& line = lines[waypoint - 1];
   const Eigen::VectorXd line_velocity = plan.speeds[waypoint - 1] * line.direction;
   const double duration = junction.arrival_time;
-  return {velocity_blend_piece(line.end_point - line_velocity * (duration / 2.0), line_velocity,
-                               problem.waypoint(waypoint), junction.velocity, duration),
+  // Started back from the waypoint, so that it ends there (the line ends where the blend's second half begins).
+  return {velocity_blend_piece(problem.waypoint(waypoint) - (line_velocity + junction.velocity) * (duration / 2.0),
+                               line_velocity, junction.velocity, duration),
           duration, {line_velocity, junction.velocity}};
 }
 
@@ -219,8 +206,7 @@ TimedPiece departure_piece(const Problem& problem, const Plan& plan, const std::
   const Line& line = lines[waypoint];
   const Eigen::VectorXd line_velocity = plan.speeds[waypoint] * line.direction;
   const double duration = junction.departure_time;
-  return {velocity_blend_piece(problem.waypoint(waypoint), junction.velocity,
-                               line.start_point + line_velocity * (duration / 2.0), line_velocity, duration),
+  return {velocity_blend_piece(problem.waypoint(waypoint), junction.velocity, line_velocity, duration),
           duration, {junction.velocity, line_velocity}};
 }
 
