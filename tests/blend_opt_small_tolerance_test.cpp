@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <functional>
 #include <memory>
 #include <random>
 #include <utility>
@@ -15,6 +17,8 @@
 #include "nlp/variable_scaled_nlp.hpp"
 #include "soak/soak_problems.hpp"
 #include "test_support.hpp"
+#include "toptraj/blended_plan.hpp"
+#include "toptraj/parabolic_blend.hpp"
 #include "toptraj/solve.hpp"
 
 namespace toptraj {
@@ -212,6 +216,34 @@ TEST(BlendOpt, ConvergesWhereTheFullFormulationCannotResolveTinySegments) {
     EXPECT_EQ(result.termination, Termination::success) << c.seed << "/" << c.index << ": " << result.status;
     EXPECT_LE(result.trajectory.duration(), c.fallback_duration * (1.0 + 1e-9)) << c.seed << "/" << c.index;
   }
+}
+
+// Seed 8, 3059 again: its first run converges and a refinement replaces that answer with a shorter one. The
+// result's warm_start_duration must still be the method's warm start, one of its closed-form candidates (19.58 s),
+// not the refinement's start (the first run's answer, 12.01418 s, which it reported before).
+TEST(BlendOpt, AfterARefinementTheWarmStartIsStillTheClosedFormOne) {
+  const Problem drawn = soak::draw_soak_problem(8, 3059).problem;
+  SolveOptions options;
+  options.max_solve_time = 300.0;
+  const SolveResult result = solve(drawn, "blend-opt", options);
+  Problem problem = drawn.with_defaults();  // as solve() hands it to the method
+  merge_repeated_waypoints(problem);
+  ASSERT_EQ(result.termination, Termination::success) << result.status;
+  std::vector<double> candidates;
+  for (const auto& make : std::vector<std::function<BlendedPlan()>>{
+           [&] { return stop_at_every_corner_plan(problem); },
+           [&] { return parabolic_blend_plan(problem, SegmentSpeeds::constant); },
+           [&] { return parabolic_blend_plan(problem, SegmentSpeeds::ramped); },
+           [&] { return parabolic_blend_plan(problem, SegmentSpeeds::forward_backward); }}) {
+    try {
+      candidates.push_back(build_trajectory(problem, make()).duration());
+    } catch (const std::exception&) {
+    }
+  }
+  const double warm = result.nlp.warm_start_duration;
+  EXPECT_TRUE(std::any_of(candidates.begin(), candidates.end(), [&](double d) { return std::abs(d - warm) <= 1e-12 * d; }))
+      << "warm_start_duration " << warm << ", candidates " << ::testing::PrintToString(candidates);
+  EXPECT_LT(result.trajectory.duration(), warm);
 }
 
 }  // namespace

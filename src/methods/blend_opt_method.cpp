@@ -62,15 +62,12 @@ double coasting_share(const Problem& problem, const BlendedPlan& plan) {
 }
 
 // The plan's trajectory when the plan is consistent and the trajectory passes the exact check, else why not.
-// The plan's trajectory; throws std::invalid_argument when the plan is inconsistent.
-Trajectory trajectory_of_plan(const Problem& problem, const BlendedPlan& plan) {
-  if (std::string inconsistent = plan_inconsistency(problem, plan); !inconsistent.empty())
-    throw std::invalid_argument(inconsistent);
-  return build_trajectory(problem, plan);
-}
-
 std::optional<CheckedPlan> check_plan(const Problem& problem, const BlendedPlan& plan, std::string& why) {
-  std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] { return trajectory_of_plan(problem, plan); }, why);
+  std::optional<CheckedTrajectory> checked = checked_trajectory(problem, [&] {
+    if (std::string inconsistent = plan_inconsistency(problem, plan); !inconsistent.empty())
+      throw std::invalid_argument(inconsistent);
+    return build_trajectory(problem, plan);
+  }, why);
   if (!checked) return std::nullopt;
   return CheckedPlan{plan, std::move(*checked), false};
 }
@@ -201,6 +198,7 @@ MethodOutcome solve_from(const Problem& problem, const CheckedPlan& warm, const 
         continue;
       }
       add_attempt_cost(next.nlp, best.nlp);
+      next.nlp.warm_start_duration = best.nlp.warm_start_duration;  // the method's warm start, not this run's
       best = std::move(next);
       answers = std::move(refined);
     }
@@ -246,12 +244,13 @@ MethodOutcome solve_from(const Problem& problem, const CheckedPlan& warm, const 
 }  // namespace
 
 // From the first warm-start candidate that passes the exact check, the shortest tried without it
-// (solve_from_first_passing_candidate(): at 10 waypoints the check is 6 % of a solve).
+// (solve_from_first_passing_candidate(): at 10 waypoints the check is 6 % of a solve). The candidates are
+// consistent plans already (warm_start_candidates()).
 MethodOutcome run_blend_opt(const Problem& problem, const SolveOptions& options) {
   std::string why;
   const std::vector<WarmStartCandidate> candidates = warm_start_candidates(problem, why);
   return solve_from_first_passing_candidate(
-      problem, candidates.size(), [&](std::size_t c) { return trajectory_of_plan(problem, candidates[c].plan); },
+      problem, candidates.size(), [&](std::size_t c) { return build_trajectory(problem, candidates[c].plan); },
       [&](std::size_t c, CheckedTrajectory warm, const SolveOptions& run_options) {
         return solve_from(problem, {candidates[c].plan, std::move(warm), candidates[c].near_optimal}, run_options);
       },
