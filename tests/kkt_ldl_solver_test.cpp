@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "nlp/ipopt/kkt_ldl_solver.hpp"
@@ -408,6 +409,40 @@ TEST(KktLdlSolver, FactorsAreSuiteSparseLdlsBitForBit) {
   EXPECT_GT(compared, 400);  // 540 for this seed, and 360 singular in both
   EXPECT_GT(singular, 0);
   std::printf("compared %d factorizations bit for bit, %d singular in both\n", compared, singular);
+}
+
+TEST(KktLdlSolver, ASystemOfTheLastPatternReusesItsOrderingAndGivesAFreshThreadsFactorsBitForBit) {
+  // A second solve of the same shape (its own hint, its own session, new values) takes the ordering and analysis
+  // kept from the first instead of computing them again; its solutions are those of a thread that never saw the
+  // first system. Another pattern, or the same one under another hint, is analysed afresh.
+  std::mt19937_64 rng(11);
+  const int variables = 30, constraints = 12;
+  const Triplets first = random_kkt(rng, variables, constraints, true, false, 4.0);
+  Triplets second = first;
+  for (double& value : second.values) value *= std::uniform_real_distribution<double>(0.5, 2.0)(rng);
+  const Triplets other = random_kkt(rng, variables, constraints, true, false, 4.0);
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(variables + constraints, -1.0, 2.0);
+  const auto solution_of = [&](const Triplets& matrix, int hinted_rows) -> std::optional<Eigen::VectorXd> {
+    const KktConstraintRowsHint hint(hinted_rows);
+    Ma27Session session;
+    if (session.analyse(matrix) != 0 || session.factorize(matrix) != 0) return std::nullopt;
+    return session.solve(rhs);
+  };
+  std::optional<Eigen::VectorXd> fresh;
+  std::thread([&] { fresh = solution_of(second, constraints); }).join();
+  ASSERT_TRUE(fresh.has_value());
+  std::thread([&] {
+    ASSERT_TRUE(solution_of(first, constraints).has_value());
+    const long long orderings = kkt_ldl_orderings();
+    const std::optional<Eigen::VectorXd> reused = solution_of(second, constraints);
+    EXPECT_EQ(kkt_ldl_orderings(), orderings) << "the second system of the same pattern was ordered again";
+    ASSERT_TRUE(reused.has_value());
+    for (int i = 0; i < second.n; ++i) ASSERT_EQ((*reused)[i], (*fresh)[i]) << "row " << i;
+    solution_of(second, constraints - 1);
+    EXPECT_EQ(kkt_ldl_orderings(), orderings + 1) << "another hint needs its own analysis";
+    solution_of(other, constraints);
+    EXPECT_EQ(kkt_ldl_orderings(), orderings + 2) << "another pattern needs its own analysis";
+  }).join();
 }
 
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {

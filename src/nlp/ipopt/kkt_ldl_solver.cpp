@@ -365,6 +365,16 @@ const Analysis& remembered(Analysis analysis) {
   return recent_analyses.back();
 }
 
+// The analysis of the ordering `fill_reducing_order` with `delayed` rows moved (delayed_order()), for no system yet.
+Analysis analysis_of_delayed(int n, int nz, const int* rows, const int* columns, const int* fill_reducing_order,
+                             const std::vector<char>& delayed, const SymmetricPattern& pattern) {
+  std::vector<int> order(static_cast<std::size_t>(n));
+  delayed_order(n, pattern, fill_reducing_order, delayed, order.data());
+  Analysis analysis = analysis_of(n, nz, rows, columns, order.data());
+  analysis.delayed = delayed;
+  return analysis;
+}
+
 // The analysis of the system numbered `system` (0: none, never found in the cache) with `delayed` rows: cached,
 // or computed (and cached); `pattern` is symmetric_pattern()'s, if the caller has it.
 const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns, const int* fill_reducing_order,
@@ -375,13 +385,36 @@ const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns,
         std::rotate(analysis, analysis + 1, recent_analyses.end());  // the most recent last
         return recent_analyses.back();
       }
-  std::vector<int> order(static_cast<std::size_t>(n));
-  delayed_order(n, pattern != nullptr ? *pattern : symmetric_pattern(n, nz, rows, columns), fill_reducing_order,
-                delayed, order.data());
-  Analysis analysis = analysis_of(n, nz, rows, columns, order.data());
+  Analysis analysis = analysis_of_delayed(n, nz, rows, columns, fill_reducing_order, delayed,
+                                          pattern != nullptr ? *pattern : symmetric_pattern(n, nz, rows, columns));
   analysis.system = system;
-  analysis.delayed = delayed;
   return remembered(std::move(analysis));
+}
+
+// The last system analysed on this thread, kept beyond its solve: a process that solves many problems of one shape
+// (trapezoid-opt's, blend-opt's, spline-opt's NLPs of the same joints and waypoints have the same KKT pattern)
+// orders and analyses that pattern once instead of once per solve. AMD's ordering and the analysis with only the
+// constraint rows delayed depend on nothing but the pattern and the constraint-row hint, so the kept ones are those
+// that would be recomputed, and the factors are the same bit for bit. Kept for systems of at most
+// kReusedSystemEntries given entries, so that at most about 7 MB stay in memory: a 1,000-waypoint, 7-joint
+// trapezoid-opt system has 120,809 entries (3.6 MB kept with its analysis), a 10,000-waypoint one 1,209,809 (35 MB:
+// not kept). The pattern itself is kept to compare with, entry by entry.
+constexpr int kReusedSystemEntries = 1 << 18;
+std::atomic<long long> orderings_computed{0};
+struct ReusedSystem {
+  int n = 0, nz = 0, constraint_rows = 0;
+  std::vector<int> rows, columns;  // the entries as given (from 1)
+  std::vector<int> fill_reducing_order;
+  Analysis analysis;  // with the rows zero_diagonal_rows() delays without values
+};
+thread_local ReusedSystem reused_system;
+
+bool is_reused_system(int n, int nz, const int* rows, const int* columns) {
+  const ReusedSystem& kept = reused_system;
+  return kept.n == n && kept.nz == nz && kept.constraint_rows == constraint_rows_hint && nz > 0 &&
+         kept.rows.size() == static_cast<std::size_t>(nz) && kept.columns.size() == static_cast<std::size_t>(nz) &&
+         kept.fill_reducing_order.size() == static_cast<std::size_t>(n) && std::equal(rows, rows + nz, kept.rows.begin()) &&
+         std::equal(columns, columns + nz, kept.columns.begin());
 }
 
 // A new number for a system being analysed (never 0).
@@ -428,20 +461,43 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
   }
   const KeepLayout kept{keep, n};
   try {
-    const SymmetricPattern pattern = symmetric_pattern(n, nz, rows, columns);
-    double amd_info[AMD_INFO];
-    const int ordered = amd_order(n, pattern.columns.data(), pattern.rows.data(), kept.fill_reducing_order(),
-                                  nullptr, amd_info);
-    if (ordered != AMD_OK && ordered != AMD_OK_BUT_JUMBLED) {
-      info[0] = kRealSpaceTooSmall;
-      return;
+    const bool reused = is_reused_system(n, nz, rows, columns);
+    if (reused) {
+      std::copy(reused_system.fill_reducing_order.begin(), reused_system.fill_reducing_order.end(),
+                kept.fill_reducing_order());
+    } else {
+      reused_system = ReusedSystem{};  // freed before this system's analysis is made
+      const SymmetricPattern pattern = symmetric_pattern(n, nz, rows, columns);
+      double amd_info[AMD_INFO];
+      const int ordered = amd_order(n, pattern.columns.data(), pattern.rows.data(), kept.fill_reducing_order(),
+                                    nullptr, amd_info);
+      orderings_computed.fetch_add(1, std::memory_order_relaxed);
+      if (ordered != AMD_OK && ordered != AMD_OK_BUT_JUMBLED) {
+        info[0] = kRealSpaceTooSmall;
+        return;
+      }
+      reused_system.fill_reducing_order.assign(kept.fill_reducing_order(), kept.fill_reducing_order() + n);
+      std::vector<char> delayed;
+      zero_diagonal_rows(n, nz, rows, columns, nullptr, nullptr, delayed);
+      reused_system.analysis = analysis_of_delayed(n, nz, rows, columns, kept.fill_reducing_order(), delayed, pattern);
     }
     kept.set_system(next_system_number());
     remember_diagonal_entries(kept.system(), n, nz, rows, columns);
-    std::vector<char> delayed;
-    zero_diagonal_rows(n, nz, rows, columns, nullptr, nullptr, delayed);
-    const Analysis& analysis =
-        analysis_for(n, nz, rows, columns, kept.fill_reducing_order(), kept.system(), delayed, &pattern);
+    // A system too large to keep gives its analysis away instead of a copy.
+    Analysis numbered = reused || nz <= kReusedSystemEntries ? reused_system.analysis : std::move(reused_system.analysis);
+    numbered.system = kept.system();
+    const Analysis& analysis = remembered(std::move(numbered));
+    if (!reused) {
+      if (nz <= kReusedSystemEntries) {
+        reused_system.n = n;
+        reused_system.nz = nz;
+        reused_system.constraint_rows = constraint_rows_hint;
+        reused_system.rows.assign(rows, rows + nz);
+        reused_system.columns.assign(columns, columns + nz);
+      } else {
+        reused_system = ReusedSystem{};
+      }
+    }
     const FactorLayout layout{n, nz, analysis.factor_nonzeros};
     if (layout.integer_size() > INT_MAX || layout.real_size() > INT_MAX) {
       info[0] = kRealSpaceTooSmall;
@@ -560,6 +616,8 @@ void solve(int*, double* a, int*, int* iw, int*, double* work, int*, double* rhs
 }
 
 }  // namespace kkt_ldl_ma27
+
+long long kkt_ldl_orderings() { return orderings_computed.load(std::memory_order_relaxed); }
 
 void install_kkt_ldl_solver() {
   static std::once_flag installed;

@@ -10,7 +10,8 @@
 // symbolic analysis and solves; the numeric factorization is LDL's (the same operations in the same order) with
 // each row's pattern kept from the analysis instead of traced again on every factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so any
 // number of systems may be factorized at once; its only state of its own is a per-thread cache of the last few
-// analyses (an ordering and symbolic factorization for one system and one set of delayed rows, below).
+// analyses (an ordering and symbolic factorization for one system and one set of delayed rows, below), and the
+// last system's pattern, ordering and analysis, kept beyond its solve for the next system of that pattern.
 //
 // LDL does not pivot; the ordering is AMD's. A row with a zero diagonal (Ipopt's constraint rows, see
 // KktConstraintRowsHint, and variables that enter linearly without bounds) that AMD would eliminate before all
@@ -30,6 +31,10 @@ namespace toptraj::detail {
 /// loads HSL's library later still gets these for MA27).
 void install_kkt_ldl_solver();
 
+/// How many fill-reducing orderings (AMD) the analyses of this process have computed: a system whose pattern was the
+/// last one analysed on its thread reuses that ordering and analysis (tests: the reuse works).
+long long kkt_ldl_orderings();
+
 /// The four routines in MA27's calling convention (Fortran: every argument by pointer, indices from 1), as
 /// Ipopt calls them; declared here for the tests.
 namespace kkt_ldl_ma27 {
@@ -43,7 +48,8 @@ void solve(int* n, double* a, int* a_size, int* iw, int* iw_size, double* work, 
 }  // namespace kkt_ldl_ma27
 
 /// While one exists on a thread, systems analysed on that thread take their last `constraint_count` rows for
-/// constraint rows (and when it ends, the thread's cached analyses are freed): Ipopt's augmented systems order their rows as variables, slacks, equality and inequality
+/// constraint rows (and when it ends, the thread's cached analyses are freed, but for the last system's, kept for a
+/// system of the same pattern if it is small enough, kkt_ldl_solver.cpp): Ipopt's augmented systems order their rows as variables, slacks, equality and inequality
 /// constraints, in the original problem and in the restoration phase. Without one, the ordering is AMD's
 /// alone, which may meet a zero pivot and then relies on Ipopt's regularization.
 class KktConstraintRowsHint {
