@@ -151,5 +151,29 @@ TEST(ValidationEdges, EveryMethodOnProblemsAtTheAcceptedEdges) {
   }
 }
 
+// A fuzz finding (fuzz/regressions/solve/finding-blend-subnormal-stop-blend-mixed-limits): an end velocity of
+// 2.2e-312 rad/s on the joint with the largest acceleration limit (1,000 rad/s^2; velocity limits 0.001 / 1 / 1000,
+// accelerations 1000 / 1 / 0.001, tolerance 0). blend's stop blend from it lasted a subnormal time, and their
+// quotient, 1000.0000011 rad/s^2, broke the plan's consistency check: blend threw. Subnormal boundary velocities are
+// now taken as rest (zero_subnormal_boundary_velocities()).
+TEST(ValidationEdges, SubnormalBoundaryVelocitiesAreTakenAsRest) {
+  Problem problem = testing::make_problem({{0.0, 1.3913e-320, 0.0}, {0.1, 0.3, -0.05}, {0.2, 0.0, -0.1}, {0.3, 0.3, -0.15},
+                                           {0.4, 0.0, -0.2}, {0.5, 0.3001838235294115, -0.25}},
+                                          {0.001, 1.0, 1000.0}, {1000.0, 1.0, 0.001}, 0.0);
+  problem.start_velocity = (Eigen::VectorXd(3) << 0.0, 1.1818212630765742e-125, 0.0).finished();
+  problem.end_velocity = (Eigen::VectorXd(3) << 2.185655664694e-312, 0.0, 0.0).finished();
+  ASSERT_TRUE(problem.validate().is_ok()) << problem.validate().message();
+  Problem prepared = problem;
+  zero_subnormal_boundary_velocities(prepared);
+  EXPECT_EQ(prepared.end_velocity(0), 0.0);
+  EXPECT_EQ(prepared.start_velocity(1), 1.1818212630765742e-125);  // normal: kept
+  for (const MethodInfo& method : available_methods()) {
+    const SolveResult result = solve(problem, method.name);
+    const std::string context = std::string(method.name) + ": " + result.status;
+    EXPECT_TRUE(result.is_usable()) << context;
+    EXPECT_TRUE(result.check.passes(problem)) << context;  // against the problem as given
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

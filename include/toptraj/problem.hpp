@@ -47,4 +47,10 @@ struct Problem {
 /// returns the original indices of the removed waypoints.
 std::vector<int> merge_repeated_waypoints(Problem& problem);
 
+/// Sets boundary velocities of subnormal magnitude (nonzero, below 2.2e-308 rad/s) to zero. They carry fewer
+/// significant bits than the laws' arithmetic needs: a stop blend from 2.2e-312 rad/s lasts a subnormal time, and
+/// their quotient came out 1.1e-9 above the acceleration limit (a fuzz finding). The end state then differs from
+/// the problem's by less than 2.2e-308 rad/s, far inside the exact check's allowance. solve() calls it.
+void zero_subnormal_boundary_velocities(Problem& problem);
+
 }  // namespace toptraj

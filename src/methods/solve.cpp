@@ -68,6 +68,7 @@ SolveResult solve(const Problem& problem, std::string_view method, const SolveOp
   }
   Problem prepared = problem.with_defaults();
   merge_repeated_waypoints(prepared);
+  zero_subnormal_boundary_velocities(prepared);
   if (prepared.waypoint_count() < 2) {
     result.status = "invalid problem: waypoints: all waypoints are identical, there is nothing to time";
     return result;

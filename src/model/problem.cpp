@@ -120,4 +120,10 @@ std::vector<int> merge_repeated_waypoints(Problem& problem) {
   return removed;
 }
 
+void zero_subnormal_boundary_velocities(Problem& problem) {
+  for (Eigen::VectorXd* velocity : {&problem.start_velocity, &problem.end_velocity})
+    for (double& component : *velocity)
+      if (std::fpclassify(component) == FP_SUBNORMAL) component = 0.0;
+}
+
 }  // namespace toptraj
