@@ -154,6 +154,32 @@ TEST(SampledCheck, CatchesAJumpAndWaypointsOutOfOrder) {
   expect_mentions(sampled_check_failure(there.trajectory, impossible), "waypoint");
 }
 
+// One quintic piece that passes its middle waypoint where the distance has several minima between two of the 16
+// samples (found by a random search): the golden-section refinement missed the passage and reported "waypoint 1:
+// nearest distance 0.32 > allowed 0.001", as it reported a passage of soak problem 9/424909 (blend-fixed). A miss is
+// now searched again with finer samples; a waypoint that is really missed stays missed (the out-of-order case of
+// CatchesAJumpAndWaypointsOutOfOrder, and the same piece with the waypoint moved off its range).
+TEST(SampledCheck, FindsAPassageBetweenTwoSamplesWhereTheDistanceHasSeveralMinima) {
+  PieceCoefficients coefficients = PieceCoefficients::Zero(1, kMaxPieceDegree + 1);
+  coefficients.row(0) << 0.0, -24.406063367663666, 290.5333383011656, 1467.106068608653, -1219.7683074857746,
+      -76710.963306104779;
+  Trajectory trajectory(1);
+  trajectory.append_piece(1.0, coefficients);
+  Problem problem;
+  problem.name = "quintic";
+  problem.waypoints.resize(1, 3);
+  problem.waypoints << trajectory.position_at(0.0)(0), 0.32469388522358927, trajectory.position_at(1.0)(0);
+  problem.limits.velocity = Eigen::VectorXd::Constant(1, 1e6);
+  problem.limits.acceleration = Eigen::VectorXd::Constant(1, 1e8);
+  problem.start_velocity = trajectory.velocity_at(0.0);
+  problem.end_velocity = trajectory.velocity_at(1.0);
+  problem.tolerance = 1e-3;
+  EXPECT_EQ(sampled_check_failure(trajectory, problem), "");
+  Problem off = problem;
+  off.waypoints(0, 1) = 1e4;  // beyond the piece's range
+  expect_mentions(sampled_check_failure(trajectory, off), "waypoint 1");
+}
+
 TEST(SampledCheck, WithAJerkLimitCatchesAccelerationStepsAndJerk) {
   Problem problem = square_corner(0.0);
   const SolveResult stepped = solve(problem, "trapezoid-stop");  // bang-coast-bang: acceleration steps

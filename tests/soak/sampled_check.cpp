@@ -10,6 +10,8 @@ namespace toptraj::soak {
 namespace {
 
 constexpr int kGoldenSectionSteps = 90;  // shrinks the bracket by 0.618^90 ~ 1e-19: to rounding
+// A missed passage is searched again with up to this many times the samples per piece.
+constexpr int kPassageResamplingFactor = 64;
 
 /// The `order`-th derivative of joint `joint` of a piece at local time tau (Horner on the differentiated
 /// coefficients k (k-1) ... c_k).
@@ -267,10 +269,19 @@ std::string check_passage(const SampledTrajectory& sampled, const Problem& probl
 std::string sampled_check_failure(const Trajectory& trajectory, const Problem& problem, const SampledCheckOptions& options) {
   if (std::string failure = check_pieces(trajectory); !failure.empty()) return failure;
   if (trajectory.joint_count() != problem.joint_count()) return "joint count differs from the problem's";
-  const SampledTrajectory sampled(trajectory, std::max(2, options.samples_per_piece));
-  for (auto check : {check_boundary, check_continuity, check_limits, check_passage})
+  const int samples_per_piece = std::max(2, options.samples_per_piece);
+  const SampledTrajectory sampled(trajectory, samples_per_piece);
+  for (auto check : {check_boundary, check_continuity, check_limits})
     if (std::string failure = check(sampled, problem, options); !failure.empty()) return failure;
-  return {};
+  // The passage search refines each sampled minimum of the distance by golden sections, which can miss a passage
+  // where the distance has several minima between two samples (a joint that turns back among its waypoints:
+  // soak seed 9, problem 424909, blend-fixed, missed at 16 samples a piece, found at 32). Finer samples can only
+  // find passages, never invent one (each is a trajectory point within the tolerance, in path order), so a miss
+  // is searched again at up to kPassageResamplingFactor times the samples before it is reported.
+  std::string failure = check_passage(sampled, problem, options);
+  for (int factor = 4; !failure.empty() && factor <= kPassageResamplingFactor; factor *= 4)
+    failure = check_passage(SampledTrajectory(trajectory, samples_per_piece * factor), problem, options);
+  return failure;
 }
 
 }  // namespace toptraj::soak
