@@ -13,13 +13,11 @@
 #include <vector>
 
 #include "../bench/arm_walk.hpp"
-#include "methods/method_registry.hpp"
 #include "test_support.hpp"
 #include "toptraj/blended_plan.hpp"
 #include "toptraj/parabolic_blend.hpp"
 #include "toptraj/problem_file.hpp"
 #include "toptraj/solve.hpp"
-#include "toptraj/trajectory_check.hpp"
 
 namespace toptraj {
 namespace {
@@ -203,24 +201,6 @@ TEST(BlendOpt, SlsqpStopsOnceItsStepsChangeTheDurationByRoundingOnly) {
   EXPECT_EQ(automatic.nlp.solver, "nlopt");
   EXPECT_LE(automatic.nlp.iterations, 4);
   EXPECT_NEAR(automatic.trajectory.duration(), ipopt.trajectory.duration(), kMemberRounding * ipopt.trajectory.duration());
-}
-
-// The shortest warm-start candidate's exact check waits until its trajectory is returned (blend_opt_method.cpp):
-// then the method's outcome carries that check, passed, for solve() to gate on; an answer of the NLP carries its
-// own. With no iteration allowed the solver returns its start, and the warm start is the answer.
-TEST(BlendOpt, AReturnedWarmStartCarriesItsPassedCheck) {
-  const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, 0.05);
-  for (int max_iterations : {0, 3000}) {
-    SolveOptions options;
-    options.max_iterations = max_iterations;
-    const detail::MethodOutcome outcome = detail::run_blend_opt(square, options);
-    EXPECT_EQ(outcome.termination, max_iterations == 0 ? Termination::fallback : Termination::success) << outcome.status;
-    ASSERT_TRUE(outcome.check.has_value()) << "max_iterations " << max_iterations;
-    EXPECT_EQ(outcome.check->first_failure(square), "");
-    const TrajectoryCheck fresh = check_trajectory(outcome.trajectory, square);  // the check is of this trajectory
-    EXPECT_EQ(outcome.check->max_velocity_ratio, fresh.max_velocity_ratio);
-    EXPECT_EQ(outcome.check->max_path_deviation, fresh.max_path_deviation);
-  }
 }
 
 TEST(BlendOpt, IterationLimitFallsBackHonestlyToAFeasibleTrajectory) {

@@ -12,9 +12,11 @@
 #include <thread>
 #include <vector>
 
+#include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
 #include "test_support.hpp"
 #include "toptraj/trajectory.hpp"
+#include "toptraj/trajectory_check.hpp"
 
 namespace toptraj {
 namespace {
@@ -122,6 +124,33 @@ TEST(NlpWarmStartCandidates, NoPassingCandidateIsAFailureThatSaysWhy) {
       "no candidate");
   EXPECT_EQ(none.termination, Termination::failure);
   EXPECT_EQ(none.status, "no feasible warm start: no candidate");
+}
+
+// Both methods through the shared mechanism (blend_opt_method.cpp, trapezoid_opt_method.cpp): a returned warm start
+// carries its check, passed, for solve() to gate on; an answer of the NLP carries its own. With no iteration allowed
+// the solver returns its start, and the warm start is the answer.
+TEST(NlpWarmStartCandidates, EachNlpMethodsReturnedWarmStartCarriesItsPassedCheck) {
+  struct Case {
+    const char* name;
+    detail::MethodFunction run;
+    double tolerance;
+  };
+  for (const Case& c : {Case{"blend-opt", &detail::run_blend_opt, 0.05}, Case{"trapezoid-opt", &detail::run_trapezoid_opt, 0.0}}) {
+    const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, c.tolerance);
+    for (int max_iterations : {0, 3000}) {
+      const std::string context = std::string(c.name) + ", max_iterations " + std::to_string(max_iterations);
+      SolveOptions options;
+      options.max_iterations = max_iterations;
+      const detail::MethodOutcome outcome = c.run(square, options);
+      EXPECT_EQ(outcome.termination, max_iterations == 0 ? Termination::fallback : Termination::success)
+          << context << ": " << outcome.status;
+      ASSERT_TRUE(outcome.check.has_value()) << context;
+      EXPECT_EQ(outcome.check->first_failure(square), "") << context;
+      const TrajectoryCheck fresh = check_trajectory(outcome.trajectory, square);  // the check is of this trajectory
+      EXPECT_EQ(outcome.check->max_velocity_ratio, fresh.max_velocity_ratio) << context;
+      EXPECT_EQ(outcome.check->max_path_deviation, fresh.max_path_deviation) << context;
+    }
+  }
 }
 
 }  // namespace

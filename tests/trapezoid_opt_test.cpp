@@ -346,24 +346,6 @@ TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {
   EXPECT_EQ(nlopt.status, "fallback: nlopt returned MAXEVAL_REACHED");
 }
 
-// The warm start's exact check waits until the warm start is returned (trapezoid_opt_method.cpp): then the
-// method's outcome carries that check, passed, for solve() to gate on; an answer of the NLP carries its own. With
-// no iteration allowed Ipopt returns its start, and the warm start (no longer than it) is the answer.
-TEST(TrapezoidOpt, AReturnedWarmStartCarriesItsPassedCheck) {
-  const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, 0.0);
-  for (int max_iterations : {0, 3000}) {
-    SolveOptions options;
-    options.max_iterations = max_iterations;
-    const detail::MethodOutcome outcome = detail::run_trapezoid_opt(square, options);
-    EXPECT_EQ(outcome.termination, max_iterations == 0 ? Termination::fallback : Termination::success) << outcome.status;
-    ASSERT_TRUE(outcome.check.has_value()) << "max_iterations " << max_iterations;
-    EXPECT_EQ(outcome.check->first_failure(square), "");
-    const TrajectoryCheck fresh = check_trajectory(outcome.trajectory, square);  // the check is of this trajectory
-    EXPECT_EQ(outcome.check->max_velocity_ratio, fresh.max_velocity_ratio);
-    EXPECT_EQ(outcome.check->max_path_deviation, fresh.max_path_deviation);
-  }
-}
-
 // `problem` with a copy of each interior waypoint in `after` inserted behind it, `distance` away [rad] in a random
 // direction.
 Problem with_near_repeated_waypoints(Problem problem, const std::vector<int>& after, double distance, std::mt19937_64& rng) {
