@@ -27,7 +27,9 @@ struct FallbackOfIpopt {
 // take seconds each, so they are not repeated here: under the automatic choice the answer is SLSQP's, which
 // automatic does not take first on these (it does only from a near-optimal start, which they do not have).
 TEST(NlpSecondOpinion, SlsqpAnswersWhereIpoptFallsBack) {
-  const std::vector<FallbackOfIpopt> cases = {{10, 2761, "blend-opt"}, {8, 1467, "trapezoid-opt"}, {8, 3177, "trapezoid-opt"}};
+  // Soak problem 8/1467 (trapezoid-opt, Ipopt's iteration limit) was a case until session 12: from the raised start
+  // Ipopt answers it itself, with SLSQP's answer (1.31504 s; docs/performance.md, "Session 12").
+  const std::vector<FallbackOfIpopt> cases = {{10, 2761, "blend-opt"}, {8, 3177, "trapezoid-opt"}};
   for (const FallbackOfIpopt& c : cases) {
     const std::string context = std::string(c.method) + " on soak problem " + std::to_string(c.seed) + "/" + std::to_string(c.index);
     const Problem problem = soak::draw_soak_problem(c.seed, c.index).problem;

@@ -244,15 +244,39 @@ TEST(TrapezoidOpt, IpoptAndNloptAgreeWhereBothConverge) {
   EXPECT_GE(agreed, both_converged * 9 / 10) << agreed << " of " << both_converged;
 }
 
+TEST(TrapezoidOpt, TheWarmStartOfTheBenchmarkWalksIsWithinTwoPercentOfTheAnswer) {
+  // The raised start (laws/waypoint_speed_raise.hpp) is 0.2-1.3 % over the answer on the 10-waypoint benchmark walks,
+  // seeds 1-7; the shortest of the stop timing and the spline candidates was 2.9-6.9 % over (docs/trapezoid-opt.md).
+  for (int seed = 1; seed <= 7; ++seed) {
+    const SolveResult result = solve_ok(bench::arm_walk(10, seed));
+    EXPECT_EQ(result.termination, Termination::success) << "seed " << seed << ": " << result.status;
+    EXPECT_LT(result.nlp.warm_start_duration, 1.02 * result.trajectory.duration()) << "seed " << seed;
+  }
+}
+
+TEST(TrapezoidOpt, AnAnswerStuckAtTheRaisedStartIsRetriedFromTheNextCandidate) {
+  // problems/random/random-0090 (5 joints, 13 waypoints): from the raised start Ipopt ends at a local optimum longer
+  // than it (a fallback to the raised start, 4.1348 s); from the spline candidate's start (4.6001 s) it reaches
+  // 3.7929 s, which is returned, and both runs are counted.
+  const Problem problem =
+      load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" / "random-0090.json").problem.with_defaults();
+  const SolveResult result = solve_ok(problem);
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_NEAR(result.trajectory.duration(), 3.7929418451, 1e-8);
+  EXPECT_NEAR(result.nlp.warm_start_duration, 4.6000936909, 1e-9);
+  EXPECT_GT(result.nlp.iterations, 43) << "both starts' iterations";
+}
+
 TEST(TrapezoidOpt, AFallbackIsRetriedWithTheAdaptiveBarrierUpdate) {
-  // problems/random/random-0053 (4 joints, 17 waypoints): from its warm start (3.3256 s) the monotone barrier
-  // update converges to a local optimum of 4.1085 s, a fallback; the second attempt with the adaptive update
-  // reaches 2.1743 s (docs/trapezoid-opt.md), and the statistics count both attempts.
+  // problems/random/random-0053 (4 joints, 17 waypoints): from its warm start (the raised start, 2.4273 s; the spline
+  // candidate's was 3.3256 s) the monotone barrier update converges to a local optimum of 4.1085 s, a fallback; the
+  // second attempt with the adaptive update reaches 2.1743 s (docs/trapezoid-opt.md), and the statistics count both
+  // attempts.
   const Problem problem =
       load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" / "random-0053.json").problem.with_defaults();
   const SolveResult result = solve_ok(problem);
   EXPECT_EQ(result.termination, Termination::success) << result.status;
-  EXPECT_NEAR(result.nlp.warm_start_duration, 3.3255805159, 1e-9);
+  EXPECT_NEAR(result.nlp.warm_start_duration, 2.4272671364, 1e-9);
   EXPECT_NEAR(result.trajectory.duration(), 2.1742533118, 1e-8);
   EXPECT_GT(result.nlp.iterations, 30) << "both attempts' iterations";
   EXPECT_EQ(result.nlp.iterations, result.nlp.warm_iterations);

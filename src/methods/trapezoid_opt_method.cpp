@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "laws/waypoint_speed_raise.hpp"
 #include "laws/waypoint_velocity_timing.hpp"
 #include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
@@ -29,6 +30,17 @@ namespace {
 // the limits; the stop timing is tried as well.
 constexpr double kSplineVelocityFractions[] = {1.0, 0.7, 0.45, 0.25};
 
+// The raised start (laws/waypoint_speed_raise.hpp): rounds from the shortest other candidate, each moving the joints
+// that are tight in a segment half-way to their largest speed. Measured on the benchmark walks (docs/trapezoid-opt.md,
+// "The raised start"): all the way to it, the rows end on their edges and Ipopt needs more iterations, not fewer.
+constexpr int kRaiseRounds = 4;
+constexpr double kRaiseFraction = 0.5;
+
+// An NLP answer within this fraction of the raised start has not left it (the rounds ended at, or next to, a local
+// optimum of the NLP, or the run fell back to it): the shortest other candidate's start may reach a shorter one
+// (problems/random/random-0090: 4.1348 s from the raised start, 3.7929 s from the spline candidate's).
+constexpr double kStuckAtStart = 1e-6;
+
 // A monotone run that converges only after more iterations than this has left its warm start's neighbourhood
 // (the bundled problems' median is 28, their 99th percentile 55): its optimum is one of several it could reach,
 // so the adaptive update is tried as well and the shorter answer kept (docs/trapezoid-opt.md).
@@ -37,6 +49,7 @@ constexpr int kWanderingIterations = 100;
 struct TimedVelocities {
   Eigen::MatrixXd velocities;
   WaypointVelocityTiming timing;
+  bool raised = false;  // the raised start, not one of the other closed forms
 };
 
 // `velocities` times `fraction`, each interior waypoint's vector scaled down until every joint is within its limit.
@@ -50,10 +63,10 @@ Eigen::MatrixXd scaled_into_limits(const Problem& problem, const Eigen::MatrixXd
 }
 
 // The closed-form candidates, shortest first: the stop timing (every waypoint velocity 0: trapezoid-stop's
-// velocities, each segment time- instead of phase-synchronized, so never longer) and the clamped cubic spline's
-// knot velocities (the spline timed by the stop durations), scaled into the limits at several fractions.
-// The first that builds and passes the exact check is the warm start. `reasons` collects why candidates could
-// not be timed.
+// velocities, each segment time- instead of phase-synchronized, so never longer), the clamped cubic spline's
+// knot velocities (the spline timed by the stop durations), scaled into the limits at several fractions, and the
+// raised start from the shortest of those (never longer than it). The first that builds and passes the exact check
+// is the warm start. `reasons` collects why candidates could not be timed.
 std::vector<TimedVelocities> warm_start_candidates(const Problem& problem, std::string& reasons) {
   std::vector<TimedVelocities> candidates;
   auto add = [&](const char* name, Eigen::MatrixXd velocities) {
@@ -76,6 +89,16 @@ std::vector<TimedVelocities> warm_start_candidates(const Problem& problem, std::
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const auto& a, const auto& b) { return a.timing.duration < b.timing.duration; });
+  if (problem.waypoint_count() > 2 && !candidates.empty()) {
+    try {
+      TimedWaypointVelocities raised = repeatedly_raised_waypoint_velocities(
+          problem, {candidates.front().velocities, candidates.front().timing}, kRaiseRounds, kRaiseFraction);
+      if (raised.timing.duration < candidates.front().timing.duration)
+        candidates.insert(candidates.begin(), {std::move(raised.velocities), std::move(raised.timing), true});
+    } catch (const std::exception& error) {
+      reasons += std::string("raised start: ") + error.what() + "; ";
+    }
+  }
   return candidates;
 }
 
@@ -128,6 +151,36 @@ MethodOutcome solve_from(const Problem& problem, const TimedVelocities& start, c
   return std::move(used);
 }
 
+// trapezoid-opt from candidate `c` (its trajectory `warm`). Where that is the raised start and the answer has not left
+// it (kStuckAtStart), also from the next candidate that passes the exact check, the shortest of the others, within
+// the time left; the shorter answer is returned and both runs are counted.
+MethodOutcome solve_from_raised_with_guard(const Problem& problem, const std::vector<TimedVelocities>& candidates,
+                                           std::size_t c, CheckedTrajectory warm, const SolveOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const double start_duration = warm.duration;
+  MethodOutcome first = solve_from(problem, candidates[c], warm, options);
+  if (!candidates[c].raised || first.termination == Termination::failure ||
+      first.trajectory.duration() < start_duration * (1.0 - kStuckAtStart))
+    return first;
+  SolveOptions guard_options = options;
+  guard_options.max_solve_time -= std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (guard_options.max_solve_time <= 0.0) return first;
+  for (std::size_t other = c + 1; other < candidates.size(); ++other) {
+    std::string rejected;
+    std::optional<CheckedTrajectory> other_warm = checked_trajectory(
+        problem, [&] { return waypoint_velocity_trajectory(problem, candidates[other].timing); }, rejected);
+    if (!other_warm) continue;
+    MethodOutcome second = solve_from(problem, candidates[other], *other_warm, guard_options);
+    MethodOutcome& used = second.termination == Termination::success &&
+                                  second.trajectory.duration() < first.trajectory.duration()
+                              ? second
+                              : first;
+    add_attempt_cost(used.nlp, (&used == &second ? first : second).nlp);
+    return std::move(used);
+  }
+  return first;
+}
+
 // trapezoid-opt on a problem whose every waypoint is passed exactly, from the first warm-start candidate that passes
 // the exact check, the shortest tried without it (solve_from_first_passing_candidate(): at 1,000 waypoints the
 // check costs 9 % of the solve).
@@ -137,7 +190,7 @@ MethodOutcome time_through_every_waypoint(const Problem& problem, const SolveOpt
   return solve_from_first_passing_candidate(
       problem, candidates.size(), [&](std::size_t c) { return waypoint_velocity_trajectory(problem, candidates[c].timing); },
       [&](std::size_t c, CheckedTrajectory warm, const SolveOptions& run_options) {
-        return solve_from(problem, candidates[c], warm, run_options);
+        return solve_from_raised_with_guard(problem, candidates, c, std::move(warm), run_options);
       },
       options, why);
 }
