@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -488,6 +489,36 @@ TEST(ProfilesToTrajectory, ALastRampShorterThanTheDurationsSlackStaysARamp) {
   const int last = trajectory.piece_count() - 1;
   EXPECT_NEAR(trajectory.piece_duration(last), kLastRamp, 1e-15);
   EXPECT_EQ(2.0 * trajectory.piece_coefficients(last)(1, 2), 1.0);  // the ramp's acceleration, not a coast's 0
+}
+
+// A first ramp shorter than a negligible piece (4 ulps of the duration) has no piece of its own: the piece after it
+// starts a little before the coast and must still coast. Joint 0 ramps up and down over 1e5 s; joint 1 ramps for
+// 2e-11 s at 10 rad/s^2 and then coasts at 2e-10 rad/s. Its first piece, up to joint 0's switch at 5e4 s, came out
+// as a rest at its start velocity, and the next piece began 1e-5 rad (5e4 s of the coast) away from its end.
+TEST(ProfilesToTrajectory, APieceAfterADroppedFirstRampCoasts) {
+  constexpr double kDuration = 1e5, kHalf = 0.5 * kDuration, kRamp = 2e-11, kCoastVelocity = 10.0 * kRamp;
+  BangCoastBangProfile triangle;  // 25,000 rad: up at 1e-5 rad/s^2 to 0.5 rad/s, and down again
+  triangle.phase_durations = {kHalf, 0.0, kHalf};
+  triangle.phase_accelerations = {1e-5, 0.0, -1e-5};
+  triangle.phase_start_times = {0.0, kHalf, kHalf, kDuration};
+  triangle.phase_start_velocities = {0.0, 0.5, 0.5, 0.0};
+  triangle.phase_start_positions = {0.0, 12500.0, 12500.0, 25000.0};
+  BangCoastBangProfile creeping;
+  const double ramp_distance = 0.5 * kCoastVelocity * kRamp, coast = kDuration - kRamp;
+  creeping.phase_durations = {kRamp, coast, 0.0};
+  creeping.phase_accelerations = {10.0, 0.0, 0.0};
+  creeping.phase_start_times = {0.0, kRamp, kDuration, kDuration};
+  creeping.phase_start_velocities = {0.0, kCoastVelocity, kCoastVelocity, kCoastVelocity};
+  creeping.phase_start_positions = {0.0, ramp_distance, ramp_distance + kCoastVelocity * coast, ramp_distance + kCoastVelocity * coast};
+  ASSERT_LT(kRamp, 4.0 * std::numeric_limits<double>::epsilon() * kDuration);  // too short for a piece
+  const std::vector<BangCoastBangProfile> profiles{triangle, creeping};
+  const Trajectory trajectory = profiles_to_trajectory(profiles, Eigen::VectorXd::Zero(2));
+  ASSERT_EQ(trajectory.piece_count(), 2);
+  const PieceCoefficients& first = trajectory.piece_coefficients(0);
+  EXPECT_EQ(first(1, 1), kCoastVelocity);
+  const double first_end = first(1, 0) + first(1, 1) * kHalf + first(1, 2) * kHalf * kHalf;
+  EXPECT_NEAR(first_end, trajectory.piece_coefficients(1)(1, 0), 1e-15);
+  EXPECT_NEAR(trajectory.position_at(kDuration)(1), creeping.phase_start_positions[3], 1e-15);
 }
 
 }  // namespace

@@ -93,9 +93,14 @@ ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Bre
   const int phase = middle < first_switch ? 0 : (middle < last_switch ? 1 : 2);
   const double acceleration = profile.phase_accelerations[phase];
   if (!start.to_go_is_exact || phase == 0) {
-    ProfileState state = profile_state_at(profile, start.time);
-    state.acceleration = acceleration;
-    return state;
+    // The phase's own motion at the piece's start, even where the piece starts a negligible time before that phase
+    // (a ramp shorter than that is dropped): taken from the dropped ramp instead, a coast after it started at the
+    // ramp's start velocity and missed its distance by the coast velocity times the piece's duration (soak, seed 9,
+    // problem 353279: 4.4e-5 rad after 3.9e4 s at 1.1e-9 rad/s).
+    const double tau = start.time - profile.phase_start_times[phase];
+    const double velocity = profile.phase_start_velocities[phase];
+    return {profile.phase_start_positions[phase] + velocity * tau + 0.5 * acceleration * tau * tau,
+            velocity + acceleration * tau, acceleration};
   }
   const double last_ramp = profile.phase_durations[2];
   if (phase == 1) {
