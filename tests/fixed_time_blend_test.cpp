@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "soak/sampled_check.hpp"
 #include "soak/soak_problems.hpp"
 #include "test_support.hpp"
 #include "toptraj/solve.hpp"
@@ -304,6 +305,18 @@ TEST(FixedTimeBlend, ShortBlendsFarFromTheOriginKeepAVelocityAtItsLimit) {
   const SolveResult result = solve(problem, "blend-fixed");
   ASSERT_EQ(result.termination, Termination::success) << result.status;
   EXPECT_LE(result.check.max_velocity_ratio, 1.0 + 1e-12);
+}
+
+// Soak seed 9, problem 619807 (1 joint, 44 waypoints, near-repeated, tolerance 8.7e-9 rad): at the turn-back corner
+// 0.902276 -> 0.90227597 the passing plan turned back 1.2e-8 rad short of the corner, crept down to the next
+// waypoint and crossed the corner's position on its way up. The exact check counted that crossing as the corner's
+// passage and the plan came out `ok`; the sampled check, which searches the waypoints in order, found the next
+// waypoint after the corner missed. The exact check now keeps the order, and both agree on what is returned.
+TEST(FixedTimeBlend, ATurnBackCornerCutByMoreThanTheToleranceIsNotReturned) {
+  const Problem problem = soak::draw_soak_problem(9, 619807).problem;
+  const SolveResult result = solve(problem, "blend-fixed");
+  ASSERT_TRUE(result.is_usable()) << result.status;
+  EXPECT_EQ(soak::sampled_check_failure(result.trajectory, problem.with_defaults()), "") << result.status;
 }
 
 }  // namespace

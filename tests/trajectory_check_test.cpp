@@ -72,6 +72,34 @@ TEST(TrajectoryCheck, DeviationIsTheMinimumDistanceToTheCurve) {
   EXPECT_NE(check.first_failure(problem).find("max_deviation"), std::string::npos);
 }
 
+// One joint through 0, 1, 0.836, 1.7 with a tolerance of 0.05: it turns back at 0.9, 0.1 short of the corner at 1,
+// goes down to 0.836 and then up through 1 on its way to 1.7. The corner's position is crossed only after the next
+// waypoint, within the corner's search window [0, 2.5] s (the next waypoint's nominal time is late): counted as
+// passing the corner, the trajectory passed. In order, the corner is reached at 0.95 rad on the way up, and the next
+// waypoint is then 0.114 away. With a tolerance of 0.12 the turn-back point is within it, and the order holds.
+TEST(TrajectoryCheck, WaypointsArePassedInOrder) {
+  Trajectory trajectory(1);
+  PieceCoefficients rise = PieceCoefficients::Zero(1, kMaxPieceDegree + 1), dip_and_rise = rise;
+  rise(0, 1) = 1.8, rise(0, 2) = -0.9;  // 0 -> 0.9, ending at rest
+  dip_and_rise(0, 0) = 0.9, dip_and_rise(0, 2) = -0.3, dip_and_rise(0, 3) = 0.25;  // down to 0.836 at 0.8 s, up to 1.7
+  trajectory.append_piece(1.0, rise);
+  trajectory.append_piece(2.0, dip_and_rise);
+  trajectory.set_waypoint_times({0.0, 1.0, 2.5, 3.0});
+  Problem problem = testing::make_problem({{0.0}, {1.0}, {0.836}, {1.7}}, {2.0}, {3.0}, 0.05);
+  problem.start_velocity = problem.end_velocity = Eigen::VectorXd::Constant(1, 1.8);
+  ASSERT_NEAR(distance_to_trajectory(trajectory, problem.waypoints.col(1), 0.0, 2.5), 0.0, kExact);  // crossed later
+
+  const TrajectoryCheck check = check_trajectory(trajectory, problem);
+  EXPECT_NEAR(check.waypoint_deviations[1], 0.0, kExact);
+  EXPECT_NEAR(check.waypoint_deviations[2], 0.95 - 0.836, 1e-9);
+  EXPECT_NE(check.first_failure(problem).find("max_deviation"), std::string::npos) << check.first_failure(problem);
+
+  problem.tolerance = 0.12;
+  const TrajectoryCheck wider = check_trajectory(trajectory, problem);
+  EXPECT_NEAR(wider.waypoint_deviations[2], 0.0, kExact);
+  EXPECT_TRUE(wider.passes(problem)) << wider.first_failure(problem);
+}
+
 TEST(TrajectoryCheck, DeviationAllowsTheRoundingOfHugeCoordinatesOnly) {
   // A line along x at 1 rad/s for 1e9 s, past a waypoint at x = 5e8 rad, off the line in y by the tolerance
   // plus 3e-8 rad: below the resolution of positions near 5e8 rad (an ulp is 6e-8), so rounding; 1e-6 over is not.

@@ -199,12 +199,33 @@ std::string describe(const char* what, double value, double limit) {
   return message.str();
 }
 
-}  // namespace
+// The instants of a piece where the distance to `point` can be extreme, in [lower, upper] of its local time, sorted:
+// both ends and the roots of d/dtau |q(tau) - point|^2 / 2 = sum_j g_j g_j', g_j = q_j - point_j. Between two
+// consecutive ones the distance is monotone. Returns how many were written.
+using DistanceCandidates = std::array<double, 2 * kMaxPieceDegree + 2>;
+int distance_candidates(const Trajectory& trajectory, int piece, const Eigen::VectorXd& point, double lower, double upper,
+                        DistanceCandidates& candidates) {
+  std::array<double, 2 * kMaxPieceDegree> slope{};
+  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
+  for (int j = 0; j < trajectory.joint_count(); ++j) {
+    Row shifted = joint_row(coefficients, j);
+    shifted[0] -= point(j);
+    const auto rate = derivative_row(shifted, 1);
+    for (int a = 0; a < kCoefficientCount; ++a)
+      for (int b = 0; b < kMaxPieceDegree; ++b) slope[a + b] += shifted[a] * rate[b];
+  }
+  candidates[0] = lower;
+  int count = 1 + real_roots_in_interval(slope, lower, upper, std::span(candidates).subspan(1, candidates.size() - 2));
+  candidates[count++] = upper;
+  std::sort(candidates.begin(), candidates.begin() + count);
+  return count;
+}
 
-double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorXd& point, double begin_time,
-                              double end_time) {
-  double best = std::numeric_limits<double>::infinity();
-  if (trajectory.piece_count() == 0) return best;
+// Calls visit(piece, lower, upper) for each piece that overlaps [begin_time, end_time], with the overlap in the
+// piece's local time.
+template <typename Visit>
+void for_each_piece_in(const Trajectory& trajectory, double begin_time, double end_time, Visit&& visit) {
+  if (trajectory.piece_count() == 0) return;
   begin_time = std::clamp(begin_time, 0.0, trajectory.duration());
   end_time = std::clamp(end_time, begin_time, trajectory.duration());
   for (int piece = trajectory.piece_index_at(begin_time); piece < trajectory.piece_count(); ++piece) {
@@ -213,25 +234,53 @@ double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorX
     const double lower = std::max(0.0, begin_time - start);
     const double upper = std::min(trajectory.piece_duration(piece), end_time - start);
     if (lower > upper) continue;
-    // d/dtau |q(tau) - point|^2 / 2 = sum_j g_j g_j', g_j = q_j - point_j: its roots are the candidates.
-    std::array<double, 2 * kMaxPieceDegree> slope{};
-    const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
-    for (int j = 0; j < trajectory.joint_count(); ++j) {
-      Row shifted = joint_row(coefficients, j);
-      shifted[0] -= point(j);
-      const auto rate = derivative_row(shifted, 1);
-      for (int a = 0; a < kCoefficientCount; ++a)
-        for (int b = 0; b < kMaxPieceDegree; ++b) slope[a + b] += shifted[a] * rate[b];
-    }
-    std::array<double, std::tuple_size_v<decltype(slope)> + 2> candidates;  // the roots, then both ends
-    std::size_t count = static_cast<std::size_t>(real_roots_in_interval(slope, lower, upper, candidates));
-    candidates[count++] = lower;
-    candidates[count++] = upper;
-    for (const double tau : std::span(candidates).first(count))
-      best = std::min(best, norm_of_difference_at(trajectory, piece, tau, point));
+    if (!visit(piece, lower, upper)) return;
   }
+}
+
+}  // namespace
+
+double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorXd& point, double begin_time,
+                              double end_time) {
+  double best = std::numeric_limits<double>::infinity();
+  for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+    DistanceCandidates candidates;
+    const int count = distance_candidates(trajectory, piece, point, lower, upper, candidates);
+    for (const double tau : std::span(candidates).first(static_cast<std::size_t>(count)))
+      best = std::min(best, norm_of_difference_at(trajectory, piece, tau, point));
+    return true;
+  });
   return best;
 }
+
+namespace {
+
+// The earliest time in [begin_time, end_time] at which the trajectory is within `radius` of `point` (end_time when
+// it never is): the first monotone stretch of the distance that reaches the radius, bisected to an ulp.
+double earliest_time_within(const Trajectory& trajectory, const Eigen::VectorXd& point, double radius, double begin_time,
+                            double end_time) {
+  double found = std::max(begin_time, std::min(end_time, trajectory.duration()));
+  for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+    DistanceCandidates candidates;
+    const int count = distance_candidates(trajectory, piece, point, lower, upper, candidates);
+    const auto within = [&](double tau) { return norm_of_difference_at(trajectory, piece, tau, point) <= radius; };
+    for (int k = 0; k < count; ++k) {
+      if (!within(candidates[k])) continue;
+      double outside = k > 0 ? candidates[k - 1] : candidates[k], inside = candidates[k];
+      while (k > 0) {  // the distance falls from outside to inside the radius between the two
+        const double middle = 0.5 * (outside + inside);
+        if (middle <= outside || middle >= inside) break;
+        (within(middle) ? inside : outside) = middle;
+      }
+      found = trajectory.piece_start_time(piece) + inside;
+      return false;
+    }
+    return true;
+  });
+  return found;
+}
+
+}  // namespace
 
 TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& problem) {
   TrajectoryCheck check;
@@ -308,14 +357,22 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
   check.end_position_error = error_or_infinity((trajectory.position_at(end) - problem.waypoints.col(waypoints - 1)).norm());
   check.end_velocity_error = error_or_infinity((trajectory.velocity_at(end) - problem.end_velocity).norm());
 
+  // Waypoint i is looked for between the nominal times of its neighbours, and not before waypoint i-1 came within
+  // its deviation or the tolerance: the waypoints are passed in order. Without that, a trajectory that turned back
+  // short of a turn-back corner, passed the next waypoint and crossed the corner's position on its way on counted
+  // as passing both (soak, seed 9, problem 619807, blend-fixed: 1.2e-8 rad short, the tolerance 8.7e-9).
   const std::vector<double>& times = trajectory.waypoint_times();
   const bool local_search = static_cast<int>(times.size()) == waypoints;
+  double previous_passed = 0.0;
   for (int i = 1; i + 1 < waypoints; ++i) {
-    const double begin_time = local_search ? times[i - 1] : 0.0;
+    const double begin_time = std::max(local_search ? times[i - 1] : 0.0, previous_passed);
     const double end_time = local_search ? times[i + 1] : end;
-    const double deviation = distance_to_trajectory(trajectory, problem.waypoints.col(i), begin_time, end_time);
+    const Eigen::VectorXd point = problem.waypoints.col(i);
+    const double deviation = distance_to_trajectory(trajectory, point, begin_time, end_time);
     check.waypoint_deviations[i] = error_or_infinity(deviation);
     check.max_deviation = std::max(check.max_deviation, check.waypoint_deviations[i]);
+    if (std::isfinite(deviation))
+      previous_passed = earliest_time_within(trajectory, point, std::max(deviation, problem.tolerance), begin_time, end_time);
   }
   check.max_path_deviation = max_path_deviation(trajectory, problem);
   return check;
