@@ -44,7 +44,8 @@ class Trajectory {
   /// Appends every piece of `other` (same joint count) after the current end.
   void append(const Trajectory& other);
   /// The nominal time [s] at which each waypoint is passed or cornered; the deviation check searches
-  /// for waypoint i between the times of waypoints i-1 and i+1. Leave empty to search the whole trajectory.
+  /// for waypoint i between the times of waypoints i-1 and i+1 (and not before waypoint i-1 was passed: in
+  /// order). Leave empty to search the whole trajectory, in order.
   void set_waypoint_times(std::vector<double> waypoint_times);
 
   int joint_count() const { return joint_count_; }

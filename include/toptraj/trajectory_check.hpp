@@ -42,7 +42,10 @@ struct TrajectoryCheck {
   double start_velocity_error = 0.0;    ///< [rad/s] Euclidean
   double end_position_error = 0.0;
   double end_velocity_error = 0.0;
-  std::vector<double> waypoint_deviations;  ///< [rad] one per waypoint; 0 for the first and last
+  /// [rad] one per waypoint; 0 for the first and last. Waypoint i's is its smallest distance from the trajectory
+  /// after waypoint i-1 came within its own deviation or the tolerance (the waypoints are passed in order), and
+  /// between the nominal times of waypoints i-1 and i+1 where the trajectory has them.
+  std::vector<double> waypoint_deviations;
   double max_deviation = 0.0;               ///< [rad] largest interior waypoint deviation
   /// [rad] largest Euclidean distance of the trajectory from the polyline of the waypoints, as an upper bound:
   /// max over pieces of the smallest, over the polyline segments timed near the piece, of the piece's exact
