@@ -50,6 +50,7 @@ double oracle_derivative(const PieceCoefficients& coefficients, int joint, int o
 struct SampledExtreme {
   double coarse = 0.0;
   double refined = 0.0;
+  double refined_at = 0.0;  // where the refined extreme is
 };
 
 SampledExtreme sample_extreme(const std::function<double(double)>& f, double lower, double upper, bool maximize) {
@@ -61,6 +62,11 @@ SampledExtreme sample_extreme(const std::function<double(double)>& f, double low
   for (double value : values)
     if (better(value, extreme.coarse)) extreme.coarse = value;
   extreme.refined = extreme.coarse;
+  for (int s = 0; s <= kSamplesPerPiece; ++s)
+    if (values[s] == extreme.coarse) {
+      extreme.refined_at = lower + (upper - lower) * s / kSamplesPerPiece;
+      break;
+    }
   // Refine around every local extreme of the samples: the global one may sit next to any of them.
   for (int s = 0; s <= kSamplesPerPiece; ++s) {
     const bool local = (s == 0 || !better(values[s - 1], values[s])) && (s == kSamplesPerPiece || !better(values[s + 1], values[s]));
@@ -78,7 +84,7 @@ SampledExtreme sample_extreme(const std::function<double(double)>& f, double low
       }
       half_width = (to - from) / kRefinementSamples;
     }
-    if (better(best, extreme.refined)) extreme.refined = best;
+    if (better(best, extreme.refined)) extreme.refined = best, extreme.refined_at = centre;
   }
   return extreme;
 }
@@ -89,6 +95,7 @@ struct OracleFigures {
   double position_jump = 0.0, velocity_jump = 0.0, acceleration_jump = 0.0;
   double start_position_error = 0.0, start_velocity_error = 0.0, end_position_error = 0.0, end_velocity_error = 0.0;
   std::vector<SampledExtreme> deviations;  // one per waypoint; interior ones measured
+  int first_missed = -1;  // the first waypoint farther than allowed: the later ones have no passage to follow
   SampledExtreme path_deviation{0.0, 0.0};
 };
 
@@ -182,28 +189,69 @@ OracleFigures measure(const Trajectory& trajectory, const Problem& problem) {
   figures.acceleration_jump = std::max({figures.acceleration_jump, oracle_state(trajectory, 0, 2, 0.0).cwiseAbs().maxCoeff(),
                                         oracle_state(trajectory, last, 2, last_tau).cwiseAbs().maxCoeff()});
 
-  // Waypoint i is searched between the times of waypoints i-1 and i+1 when the trajectory has them.
+  // Waypoint i is searched between the times of waypoints i-1 and i+1 when the trajectory has them, and in order:
+  // from the first time waypoint i-1 was within its (refined) deviation or the allowed one.
   const std::vector<double>& times = trajectory.waypoint_times();
   const bool windows = static_cast<int>(times.size()) == problem.waypoint_count();
   figures.deviations.assign(problem.waypoint_count(), SampledExtreme{0.0, 0.0});
+  // The first pass within the allowed deviation (the problem's tolerance, 1e-9 rad and 4 ulps of the largest
+  // coordinate) counts.
+  const double position_scale = std::max(1.0, problem.waypoints.cwiseAbs().maxCoeff());
+  double previous_passed = 0.0;
   for (int i = 1; i + 1 < problem.waypoint_count(); ++i) {
-    const double begin = windows ? times[i - 1] : 0.0, end = windows ? times[i + 1] : trajectory.duration();
-    SampledExtreme nearest{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    for (int p = 0; p < pieces; ++p) {
-      const double start = trajectory.piece_start_time(p);
-      const double lower = std::max(0.0, begin - start), upper = std::min(trajectory.piece_duration(p), end - start);
-      if (lower > upper) continue;
-      const auto distance_at = [&](double tau) {
+    const double begin = std::max(windows ? times[i - 1] : 0.0, previous_passed);
+    const double end = std::max(begin, windows ? times[i + 1] : trajectory.duration());
+    const auto distance_on = [&](int p) {
+      return [&, p](double tau) {
         double squared = 0.0;
         for (int j = 0; j < joints; ++j)
           squared += std::pow(oracle_derivative(trajectory.piece_coefficients(p), j, 0, tau) - problem.waypoints(j, i), 2);
         return std::sqrt(squared);
       };
-      const SampledExtreme distance = sample_extreme(distance_at, lower, upper, false);
+    };
+    struct Window { int piece; double lower, upper; SampledExtreme distance; };
+    std::vector<Window> window;
+    SampledExtreme nearest{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    for (int p = 0; p < pieces; ++p) {
+      const double start = trajectory.piece_start_time(p);
+      const double lower = std::max(0.0, begin - start), upper = std::min(trajectory.piece_duration(p), end - start);
+      if (lower > upper) continue;
+      const SampledExtreme distance = sample_extreme(distance_on(p), lower, upper, false);
       nearest.coarse = std::min(nearest.coarse, distance.coarse);
       nearest.refined = std::min(nearest.refined, distance.refined);
+      window.push_back({p, lower, upper, distance});
     }
     figures.deviations[i] = nearest;
+    const double allowed = problem.tolerance + 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
+    if (nearest.refined > allowed) {
+      figures.first_missed = i;
+      break;
+    }
+    // The first sample within the radius, or else the piece's refined minimum if that is within it; then bisected
+    // back to where the distance enters the radius.
+    const double radius = allowed;
+    for (const Window& w : window) {
+      const auto distance = distance_on(w.piece);
+      double inside = -1.0, outside = w.lower;
+      for (int s = 0; s <= kSamplesPerPiece && inside < 0.0; ++s) {
+        const double tau = w.lower + (w.upper - w.lower) * s / kSamplesPerPiece;
+        if (distance(tau) <= radius) inside = tau; else outside = tau;
+      }
+      if (inside < 0.0 && w.distance.refined <= radius) {
+        inside = w.distance.refined_at;
+        outside = w.lower;
+        for (int s = 0; s <= kSamplesPerPiece; ++s)
+          if (const double tau = w.lower + (w.upper - w.lower) * s / kSamplesPerPiece; tau < inside) outside = tau;
+      }
+      if (inside < 0.0) continue;
+      for (int step = 0; step < 200 && distance(outside) > radius && inside > outside; ++step) {
+        const double middle = 0.5 * (outside + inside);
+        if (middle <= outside || middle >= inside) break;
+        (distance(middle) <= radius ? inside : outside) = middle;
+      }
+      previous_passed = trajectory.piece_start_time(w.piece) + inside;
+      break;
+    }
   }
   figures.path_deviation = sampled_path_deviation(trajectory, problem);
   return figures;
@@ -244,11 +292,17 @@ void expect_check_matches_oracle(const Trajectory& trajectory, const Problem& pr
   expect_close("end_velocity_error", check.end_velocity_error, oracle.end_velocity_error, context);
   ASSERT_EQ(check.waypoint_deviations.size(), oracle.deviations.size()) << context;
   double max_deviation = 0.0;
-  for (int i = 1; i + 1 < problem.waypoint_count(); ++i) {
+  const int last_compared = oracle.first_missed > 0 ? oracle.first_missed : problem.waypoint_count() - 2;
+  for (int i = 1; i <= last_compared; ++i) {
     expect_minimum(("waypoint_deviations[" + std::to_string(i) + "]").c_str(), check.waypoint_deviations[i], oracle.deviations[i], context);
     max_deviation = std::max(max_deviation, oracle.deviations[i].refined);
   }
-  expect_close("max_deviation", check.max_deviation, max_deviation, context);
+  // After a missed waypoint the passage has no anchor: both must find one at least as far as the oracle's.
+  if (oracle.first_missed > 0) {
+    EXPECT_GE(check.max_deviation, max_deviation - kAgreement * std::max(1.0, max_deviation)) << "max_deviation, " << context;
+  } else {
+    expect_close("max_deviation", check.max_deviation, max_deviation, context);
+  }
   expect_maximum("max_path_deviation", check.max_path_deviation, oracle.path_deviation, context);
 }
 
@@ -287,6 +341,7 @@ RandomCase random_pieces(std::mt19937_64& rng) {
   problem.start_velocity = Eigen::VectorXd::NullaryExpr(joints, [&] { return symmetric(rng); });
   problem.end_velocity = Eigen::VectorXd::NullaryExpr(joints, [&] { return symmetric(rng); });
   if (unit(rng) < 0.5) random.trajectory.set_waypoint_times(times);
+  if (unit(rng) < 0.5) problem.tolerance = 0.5 * unit(rng);  // most waypoints passed: their order is checked
   if (unit(rng) < 0.5) problem.limits.jerk = Eigen::VectorXd::NullaryExpr(joints, [&] { return 1.0 + 50.0 * unit(rng); });
   return random;
 }

@@ -91,7 +91,7 @@ TEST(TrajectoryCheck, WaypointsArePassedInOrder) {
 
   const TrajectoryCheck check = check_trajectory(trajectory, problem);
   EXPECT_NEAR(check.waypoint_deviations[1], 0.0, kExact);
-  EXPECT_NEAR(check.waypoint_deviations[2], 0.95 - 0.836, 1e-9);
+  EXPECT_NEAR(check.waypoint_deviations[2], 0.95 - 0.836, 1e-8);  // entered at 0.05 rad and the 1e-9 allowed
   EXPECT_NE(check.first_failure(problem).find("max_deviation"), std::string::npos) << check.first_failure(problem);
 
   problem.tolerance = 0.12;

@@ -43,7 +43,8 @@ struct TrajectoryCheck {
   double end_position_error = 0.0;
   double end_velocity_error = 0.0;
   /// [rad] one per waypoint; 0 for the first and last. Waypoint i's is its smallest distance from the trajectory
-  /// after waypoint i-1 came within its own deviation or the tolerance (the waypoints are passed in order), and
+  /// after waypoint i-1 first came within its own deviation or the default allowed one (the waypoints are passed
+  /// in order), and
   /// between the nominal times of waypoints i-1 and i+1 where the trajectory has them.
   std::vector<double> waypoint_deviations;
   double max_deviation = 0.0;               ///< [rad] largest interior waypoint deviation

@@ -358,11 +358,15 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
   check.end_velocity_error = error_or_infinity((trajectory.velocity_at(end) - problem.end_velocity).norm());
 
   // Waypoint i is looked for between the nominal times of its neighbours, and not before waypoint i-1 came within
-  // its deviation or the tolerance: the waypoints are passed in order. Without that, a trajectory that turned back
+  // its deviation or the allowed one: the waypoints are passed in order. Without that, a trajectory that turned back
   // short of a turn-back corner, passed the next waypoint and crossed the corner's position on its way on counted
   // as passing both (soak, seed 9, problem 619807, blend-fixed: 1.2e-8 rad short, the tolerance 8.7e-9).
   const std::vector<double>& times = trajectory.waypoint_times();
   const bool local_search = static_cast<int>(times.size()) == waypoints;
+  // Within the deviation first_failure() allows by default, so that of several passes the first counts.
+  const double position_scale = std::max(1.0, problem.waypoints.size() > 0 ? problem.waypoints.cwiseAbs().maxCoeff() : 0.0);
+  const double passage_radius =
+      problem.tolerance + CheckTolerances{}.deviation + 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
   double previous_passed = 0.0;
   for (int i = 1; i + 1 < waypoints; ++i) {
     const double begin_time = std::max(local_search ? times[i - 1] : 0.0, previous_passed);
@@ -372,7 +376,7 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
     check.waypoint_deviations[i] = error_or_infinity(deviation);
     check.max_deviation = std::max(check.max_deviation, check.waypoint_deviations[i]);
     if (std::isfinite(deviation))
-      previous_passed = earliest_time_within(trajectory, point, std::max(deviation, problem.tolerance), begin_time, end_time);
+      previous_passed = earliest_time_within(trajectory, point, std::max(deviation, passage_radius), begin_time, end_time);
   }
   check.max_path_deviation = max_path_deviation(trajectory, problem);
   return check;
