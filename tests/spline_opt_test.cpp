@@ -365,22 +365,63 @@ class MumpsOnlyBackend final : public NlpBackend {
   }
 };
 
-// The default adapter, recording the statuses of its runs.
+// The default adapter with one of the run options set to `value` on every run it forwards.
+class OptionSettingBackend final : public NlpBackend {
+ public:
+  OptionSettingBackend(bool NlpRunOptions::*option, bool value) : option_(option), value_(value) {}
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions set = options;
+    set.*option_ = value_;
+    return detail::ipopt_backend().solve(nlp, start, set);
+  }
+
+ private:
+  bool NlpRunOptions::*option_;
+  bool value_;
+};
+
+// The default adapter, recording the options and the statuses of its runs.
 class RecordingBackend final : public NlpBackend {
  public:
   const char* name() const override { return "ipopt"; }
   NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
     NlpRun run = detail::ipopt_backend().solve(nlp, start, options);
     const std::lock_guard<std::mutex> lock(mutex_);
+    options_.push_back(options);
     statuses_.push_back(run.status);
     return run;
   }
+  std::vector<NlpRunOptions> options() const { return options_; }
   std::vector<std::string> statuses() const { return statuses_; }
 
  private:
   mutable std::mutex mutex_;
+  mutable std::vector<NlpRunOptions> options_;
   mutable std::vector<std::string> statuses_;
 };
+
+// NlpRunOptions::fast_step_computation: every run of spline-opt takes Ipopt's search directions without the KKT
+// system's residuals (docs/performance.md, "Session 12"); on the 10-waypoint walks, with and without a jerk limit,
+// the answer is the one with the residuals to 1e-9 relative.
+TEST(SplineOpt, EveryRunTakesItsSearchDirectionsWithoutKktResiduals) {
+  for (const double jerk : {0.0, 7500.0}) {
+    const Problem walk = jerk > 0.0 ? with_jerk(bench::arm_walk(10), jerk) : bench::arm_walk(10);
+    const RecordingBackend recording;
+    SolveOptions options;
+    options.nlp_backend = &recording;
+    const SolveResult fast = solve(walk, "spline-opt", options);
+    ASSERT_EQ(fast.termination, Termination::success) << fast.status;
+    const std::vector<NlpRunOptions> runs = recording.options();
+    ASSERT_GE(runs.size(), 2u) << "the conservative and the exact run";
+    for (const NlpRunOptions& run : runs) EXPECT_TRUE(run.fast_step_computation);
+    const OptionSettingBackend with_residuals(&NlpRunOptions::fast_step_computation, false);
+    options.nlp_backend = &with_residuals;
+    const SolveResult residuals = solve(walk, "spline-opt", options);
+    ASSERT_EQ(residuals.termination, Termination::success) << residuals.status;
+    EXPECT_NEAR(fast.trajectory.duration(), residuals.trajectory.duration(), 1e-9 * residuals.trajectory.duration());
+  }
+}
 
 // NlpRunOptions::accept_unpivoted_stall: the 100-waypoint walk without jerk stalls just above Ipopt's tolerance with
 // the unpivoted factorization (docs/spline-opt.md); the stall is accepted without MUMPS' rerun, and the answer is

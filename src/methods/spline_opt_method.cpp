@@ -207,6 +207,9 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
     parts.constant_jacobian_regularization = constant_jacobian_regularization;
+    // Ipopt takes its search directions without the KKT residuals: 20 % of a 10-waypoint solve's instructions, the
+    // same answers to 1e-9 on the walks and the bundled sets (docs/performance.md, "Session 12").
+    parts.fast_step_computation = true;
     // SLSQP on this NLP took 13.4 s at 10 waypoints and ended 2.2 % longer (docs/performance.md, session 6): no
     // second opinion from it.
     parts.slsqp_second_opinion = false;
