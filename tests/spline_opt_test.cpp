@@ -566,6 +566,22 @@ TEST(SplineOpt, LimitsSpanningSixDecadesAcrossJointsConverge) {
   EXPECT_LT(result.trajectory.duration(), result.nlp.warm_start_duration);
 }
 
+// Soak 8/2883 (docs/reliability.md): joint 0 starts and ends at its velocity limit with zero acceleration (a jerk
+// limit) and moves 0.022 rad. Both closed-form starts, their end segments split evenly among the pieces, overshoot
+// that limit 1.25 times however far they are stretched, and spline-opt failed with "no feasible warm start"; with
+// short end pieces (kShortEndPieceShare) the start bends the velocity down at once, and the NLP answers.
+TEST(SplineOpt, BoundaryVelocitiesAtTheLimitUnderAJerkLimitGetAStartWithShortEndPieces) {
+  Problem problem = testing::make_problem({{-1.360331, 0.231063, -1.373569}, {-1.338386, 0.242104, -1.354433}},
+                                          {1.059, 1.814, 2.365}, {5.286, 12.791, 2.033}, 3.511324874230775e-07);
+  problem.limits.jerk = Eigen::Vector3d(527.6805450130768, 1338.4089674801833, 70.05512384101394);
+  problem.start_velocity = Eigen::Vector3d(1.059, 0.5328056049213983, 0.923446069719761);
+  problem.end_velocity = Eigen::Vector3d(1.059, -1.814, 2.365);
+  const SolveResult result = solve(problem, "spline-opt");
+  ASSERT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_EQ(result.check.first_failure(problem), "");
+  EXPECT_LT(result.trajectory.duration(), result.nlp.warm_start_duration);
+}
+
 // Copies of waypoints 1e-8 rad away, within the tolerance of 1e-7: the NLP runs on the waypoints without them, so
 // the answer is the one of the problem without the copies (before the rule, such copies sent Ipopt into thousands
 // of iterations), and it passes each copy within its distance.

@@ -115,8 +115,35 @@ std::vector<double> segment_durations_of(const Trajectory& trajectory) {
   return durations;
 }
 
+// Segment durations split among their pieces with the very first and the very last piece (those of the extra knots
+// nearest the ends) at `end_share` of their segment and the segments' other pieces sharing the rest evenly.
+std::vector<double> with_short_end_pieces(const KnotLayout& layout, std::span<const double> segment_durations,
+                                          double end_share) {
+  std::vector<double> durations = layout.piece_durations(segment_durations);
+  const int segments = static_cast<int>(layout.pieces_per_segment.size());
+  for (const int s : {0, segments - 1}) {
+    const int pieces = layout.pieces_per_segment[s];
+    const int first = layout.waypoint_knots[s];
+    const int shortened = (s == 0 ? 1 : 0) + (s == segments - 1 ? 1 : 0);
+    if (pieces <= shortened) continue;
+    const double rest = segment_durations[s] * (1.0 - shortened * end_share) / (pieces - shortened);
+    for (int i = first; i < first + pieces; ++i) durations[i] = rest;
+    if (s == 0) durations[first] = end_share * segment_durations[s];
+    if (s == segments - 1) durations[first + pieces - 1] = end_share * segment_durations[s];
+  }
+  return durations;
+}
+
+// When the even split of every closed-form start fails: its end pieces at this share of their segment. With a
+// boundary velocity at its limit and zero end accelerations (a jerk limit), the first and last pieces must bend the
+// velocity away from the limit at once; with evenly split end segments the spline overshoots it by a factor that no
+// stretch removes (soak 8/2883: 1.25 times joint 0's limit), with end pieces of 0.2 of their segment or less a
+// stretch reaches the limits (docs/reliability.md).
+constexpr double kShortEndPieceShare = 0.1;
+
 // The shorter of the two closed-form starts: cubic-spline's segment durations (its clamped spline of §2.3 is a
-// member when there is no jerk limit) and trapezoid-stop's, each scaled into the limits.
+// member when there is no jerk limit) and trapezoid-stop's, each split evenly among its pieces and scaled into the
+// limits; when neither passes, the same with short end pieces (with_short_end_pieces).
 std::optional<WarmSpline> best_warm_start(const Problem& problem, const KnotLayout& layout, const SolveOptions& options,
                                           std::string& why) {
   Problem without_jerk = problem;
@@ -132,17 +159,23 @@ std::optional<WarmSpline> best_warm_start(const Problem& problem, const KnotLayo
   };
   std::vector<Start> starts{{"cubic-spline", &run_cubic_spline, &scaled}, {"trapezoid-stop", &run_trapezoid_stop, &scaled}};
   if (!problem.durations.empty()) starts.push_back({"cubic-spline with the given durations", &run_cubic_spline, &without_jerk});
+  std::vector<std::pair<const char*, std::vector<double>>> segment_durations;
   for (const auto& [name, run, input] : starts) {
     const MethodOutcome law = run(*input, options);
-    if (law.termination == Termination::failure) {
-      why += std::string(name) + ": " + law.status + "; ";
-      continue;
+    if (law.termination == Termination::failure) why += std::string(name) + ": " + law.status + "; ";
+    else segment_durations.emplace_back(name, segment_durations_of(law.trajectory));
+  }
+  for (const bool short_end_pieces : {false, true}) {
+    for (const auto& [name, durations] : segment_durations) {
+      std::string rejected;
+      std::optional<WarmSpline> candidate = scaled_into_limits(
+          problem, layout,
+          short_end_pieces ? with_short_end_pieces(layout, durations, kShortEndPieceShare) : layout.piece_durations(durations),
+          nullptr, kUnlimitedStretch, rejected);
+      if (!candidate) why += std::string(name) + (short_end_pieces ? " durations, short end pieces: " : " durations: ") + rejected + "; ";
+      else if (!best || candidate->checked.duration < best->checked.duration) best = std::move(candidate);
     }
-    std::string rejected;
-    std::optional<WarmSpline> candidate = scaled_into_limits(
-        problem, layout, layout.piece_durations(segment_durations_of(law.trajectory)), nullptr, kUnlimitedStretch, rejected);
-    if (!candidate) why += std::string(name) + " durations: " + rejected + "; ";
-    else if (!best || candidate->checked.duration < best->checked.duration) best = std::move(candidate);
+    if (best) break;
   }
   return best;
 }
