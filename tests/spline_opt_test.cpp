@@ -202,6 +202,18 @@ bool within_the_inequalities(const SplineNlp& nlp, const std::vector<double>& x)
   return true;
 }
 
+// A random problem of up to `max_joints` joints and 4 waypoints whose acceleration (and, with `jerk`, jerk) limits
+// are far above anything its splines reach, so that only the speed rows decide.
+Problem problem_for_the_speed_rows(std::mt19937_64& rng, int max_joints, bool jerk) {
+  testing::RandomProblemOptions options;
+  options.max_joints = max_joints;
+  options.max_waypoints = 4;
+  Problem problem = testing::random_problem(rng, options);
+  problem.limits.acceleration.setConstant(1e7);
+  if (jerk) problem.limits.jerk = Eigen::VectorXd::Constant(problem.joint_count(), 1e9);
+  return problem;
+}
+
 // The exact speed rows are the velocity limit exactly (docs/spline-opt.md): a spline of the family, in the NLP's
 // variables, is feasible for the NLP if and only if its true peak speed (the exact check's, from the pieces) is
 // within the limit. The limit is put within 1e-4 of the peak, and acceleration and jerk limits far away, so only
@@ -213,12 +225,7 @@ TEST(SplineNlp, SpeedRowsAreExactlyTheVelocityLimit) {
   const double bound = 1.0 - SplineNlp::kLimitMargin;
   int inner_peaks_accepted = 0, trials = 0, rejected_by_the_conservative_rows = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    testing::RandomProblemOptions options;
-    options.max_joints = 1;
-    options.max_waypoints = 4;
-    Problem problem = testing::random_problem(rng, options);
-    problem.limits.acceleration.setConstant(1e7);
-    if (trial % 2 == 1) problem.limits.jerk = Eigen::VectorXd::Constant(1, 1e9);
+    Problem problem = problem_for_the_speed_rows(rng, 1, trial % 2 == 1);
     const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
     const std::optional<KnotSpline> spline = random_knot_spline(problem, layout, rng);
     ASSERT_TRUE(spline);
@@ -245,6 +252,46 @@ TEST(SplineNlp, SpeedRowsAreExactlyTheVelocityLimit) {
   }
   EXPECT_GE(inner_peaks_accepted, trials / 10) << "too few feasible cases with the peak inside a piece to tell";
   EXPECT_GE(rejected_by_the_conservative_rows, trials / 10);
+}
+
+// The conservative speed rows (docs/spline-opt.md) admit a spline exactly when the five control points of each
+// piece's velocity after one subdivision, b0, (b0 + b1) / 2, v(h / 2), (b1 + b2) / 2 and b2, are within the limit,
+// computed here from the spline's knot values, with the midpoint rows kept and with them omitted (MidpointRows): the
+// midpoint v(h / 2) is the mean of its two neighbours wherever the velocity row holds. Omitted, a joint's piece has
+// four rows instead of five (two jerk rows more each with a jerk limit). The limit is put within 1e-4 of the hull's
+// peak.
+TEST(SplineNlp, ConservativeRowsAreTheSubdivisionsHullWithOrWithoutTheImpliedMidpoint) {
+  std::mt19937_64 rng(97);
+  std::uniform_real_distribution<double> nearness(-1e-4, 1e-4);
+  const double bound = 1.0 - SplineNlp::kLimitMargin;
+  for (int trial = 0; trial < 200; ++trial) {
+    const bool jerk = trial % 2 == 1;
+    Problem problem = problem_for_the_speed_rows(rng, 2, jerk);
+    const KnotLayout layout = KnotLayout::classic(problem.segment_count(), trial % 3);
+    const std::optional<KnotSpline> spline = random_knot_spline(problem, layout, rng);
+    ASSERT_TRUE(spline);
+    double hull = 0.0, midpoints = 0.0;  // [rad/s]
+    for (int j = 0; j < problem.joint_count(); ++j)
+      for (int i = 0; i < layout.piece_count(); ++i) {
+        const double v0 = spline->velocities(j, i), v1 = spline->velocities(j, i + 1);
+        const double b1 = v0 + spline->accelerations(j, i) * spline->durations[i] / 2.0;
+        for (const double point : {v0, (v0 + b1) / 2.0, (b1 + v1) / 2.0, v1}) hull = std::max(hull, std::abs(point));
+        midpoints = std::max(midpoints, std::abs((v0 + 2.0 * b1 + v1) / 4.0));
+      }
+    EXPECT_LE(midpoints, hull * (1.0 + 1e-12)) << "trial " << trial << ": a midpoint above its neighbours";
+    const double ratio = bound + nearness(rng);
+    if (std::abs(ratio - bound) < 1e-9) continue;
+    problem.limits.velocity.setConstant(std::max(hull, midpoints) / ratio);
+    const std::vector<char> conservative(static_cast<std::size_t>(problem.joint_count() * layout.piece_count()), 0);
+    for (const MidpointRows rows : {MidpointRows::kept, MidpointRows::omitted}) {
+      const SplineNlp nlp(problem, layout, 0.9, 1e-6, conservative, rows);
+      const bool kept = rows == MidpointRows::kept;
+      EXPECT_EQ(within_the_inequalities(nlp, nlp.variables_from_spline(*spline)), ratio <= bound)
+          << "trial " << trial << (kept ? ", midpoints kept" : ", midpoints omitted") << ": hull/limit " << ratio;
+      EXPECT_EQ(nlp.constraint_count(), problem.joint_count() * layout.piece_count() * ((kept ? 5 : 4) + (jerk ? 2 : 0)))
+          << "trial " << trial;
+    }
+  }
 }
 
 // One rest-to-rest segment without a jerk limit: never longer than the closed-form cubic (§2.1, eq. 12: the

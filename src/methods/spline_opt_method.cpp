@@ -221,16 +221,20 @@ std::optional<WarmSpline> refined(const Problem& problem, const KnotLayout& coar
   return WarmSpline{spline, std::move(*checked)};
 }
 
-// One NLP run on `layout` from `warm`, with the exact speed bound on `exact_pieces` (docs/spline-opt.md).
+// One NLP run on `layout` from `warm`, with the exact speed bound on `exact_pieces` (docs/spline-opt.md); the
+// exact run (`exact_run`) with its own options below.
 MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, WarmSpline warm,
-                              const std::vector<char>& exact_pieces, const SolveOptions& options,
-                              bool constant_jacobian_regularization = false) {
+                              const std::vector<char>& exact_pieces, const SolveOptions& options, bool exact_run = false) {
   const KnotSpline warm_spline = warm.spline;
   const double time_unit = warm.checked.duration / layout.piece_count();
   const double minimum_piece =
       time_unit * (problem.limits.has_jerk() ? kMinimumPieceShareWithJerk : kMinimumPieceShare);
   return run_nlp_method(std::move(warm.checked), [&] {
-    auto nlp = std::make_unique<SplineNlp>(problem, layout, time_unit, minimum_piece, exact_pieces);
+    // The exact run's conservative pieces without their implied midpoint rows: 10-14 % of a 10-waypoint solve's
+    // instructions, answers within 1e-9 on the walks and the bundled sets; the conservative run keeps them, without
+    // them it ended in other local optima up to 0.83 % longer (docs/performance.md, "Session 12").
+    auto nlp = std::make_unique<SplineNlp>(problem, layout, time_unit, minimum_piece, exact_pieces,
+                                           exact_run ? MidpointRows::omitted : MidpointRows::kept);
     NlpMethodParts parts;
     parts.warm_variables = nlp->variables_from_spline(warm_spline);
     parts.cold_variables = nlp->cold_start();
@@ -239,7 +243,7 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // An unpivoted run that stalls within ten times the tolerance is its answer, without MUMPS' rerun
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
-    parts.constant_jacobian_regularization = constant_jacobian_regularization;
+    parts.constant_jacobian_regularization = exact_run;
     // Ipopt takes its search directions without the KKT residuals: 20 % of a 10-waypoint solve's instructions, the
     // same answers to 1e-9 on the walks and the bundled sets (docs/performance.md, "Session 12").
     parts.fast_step_computation = true;
@@ -299,7 +303,8 @@ MethodOutcome spline_through_every_waypoint(const Problem& problem, const SolveO
   exact_options.max_iterations = std::min(options.max_iterations, kExactRefinementIterations);
   // The exact run's zero pivots get a constraint regularization that does not vanish with the barrier parameter:
   // fewer iterations on the walks (its stall at 1,000 waypoints gone), durations within 1e-9 on the bundled sets
-  // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers.
+  // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers. Its conservative
+  // pieces go without their midpoint rows (solve_on_layout).
   MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options, true);
   if (exact.termination != Termination::success) {
     // The exact run did not converge: its answer is the conservative optimum or a shorter checked point.

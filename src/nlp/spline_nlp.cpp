@@ -30,12 +30,13 @@ SplineNlp::SplineNlp(const Problem& problem, detail::KnotLayout layout, double t
                                   speed_bound == SpeedBound::exact ? 1 : 0)) {}
 
 SplineNlp::SplineNlp(const Problem& problem, detail::KnotLayout layout, double time_unit, double minimum_piece_duration,
-                     std::vector<char> exact_pieces)
+                     std::vector<char> exact_pieces, MidpointRows midpoint_rows)
     : problem_(problem),
       layout_(std::move(layout)),
       time_unit_(time_unit),
       minimum_piece_duration_(minimum_piece_duration),
-      exact_pieces_(std::move(exact_pieces)) {
+      exact_pieces_(std::move(exact_pieces)),
+      midpoint_rows_(midpoint_rows) {
   if (static_cast<int>(exact_pieces_.size()) != problem_.joint_count() * layout_.piece_count())
     throw std::invalid_argument("SplineNlp: " + std::to_string(exact_pieces_.size()) + " speed bound choices for " +
                                 std::to_string(problem_.joint_count() * layout_.piece_count()) + " joint pieces");
@@ -114,7 +115,8 @@ void SplineNlp::add_rows() {
       row(0.0, 0.0, {{1.0, v1, -1, 0}, {-1.0, v0, -1, 0}, {-ratio / 2.0, a0, x, 1}, {-ratio / 2.0, a1, x, 1}});
       if (margin_index(j, i, 0) < 0) {  // conservative: the control points after one subdivision
         row(-bound, bound, {{1.0, v0, -1, 0}, {ratio / 4.0, a0, x, 1}});
-        row(-bound, bound, {{1.0, v0, -1, 0}, {3.0 * ratio / 8.0, a0, x, 1}, {ratio / 8.0, a1, x, 1}});
+        if (midpoint_rows_ == MidpointRows::kept)
+          row(-bound, bound, {{1.0, v0, -1, 0}, {3.0 * ratio / 8.0, a0, x, 1}, {ratio / 8.0, a1, x, 1}});
         row(-bound, bound, {{1.0, v1, -1, 0}, {-ratio / 4.0, a1, x, 1}});
       } else {
         // Exactly (top of the header): for the upper side (s = 1) the margins are c_k = u - b_k, for the lower

@@ -17,7 +17,9 @@
 //              (c_0, c_2 >= 0 are the knot bounds). Such a w exists iff c_1 >= -sqrt(c_0 c_2), which is exactly
 //              the condition for a quadratic with end coefficients c_0, c_2 >= 0 to be >= 0 on the piece.
 //   peak speed, conservative: |v^_i + r a^_i x_i / 4|, |v^_i + r (3 a^_i + a^_(i+1)) x_i / 8|,
-//              |v^_(i+1) - r a^_(i+1) x_i / 4| <= u (the control points after one subdivision; no w)
+//              |v^_(i+1) - r a^_(i+1) x_i / 4| <= u (the control points after one subdivision; no w). The middle
+//              one, the midpoint's velocity, is the mean of the other two wherever the velocity row holds, so its
+//              row can be left out without changing the feasible set (MidpointRows).
 //   jerk       -x_i <= (S_j / (J_j T)) (a^_(i+1) - a^_i) <= x_i        (only with a jerk limit)
 // Bounds: |v^| <= u and |a^| <= u A_j / S_j at every knot (u = 1 - kLimitMargin), boundary velocities fixed, end
 // accelerations fixed at 0 with a jerk limit, x_i >= a small minimum.
@@ -40,6 +42,12 @@ enum class SpeedBound {
   exact,
 };
 
+/// Whether the conservative speed bound has a row for the velocity at a piece's midpoint (top of this file). The row
+/// is implied by its two neighbours and the velocity row, so the feasible set is the same either way, but not Ipopt's
+/// path: without it the conservative run ends in other local optima on some problems, the exact run does not
+/// (docs/performance.md, "Session 12").
+enum class MidpointRows { kept, omitted };
+
 /// The spline-opt NLP (see the top of this file).
 class SplineNlp final : public SparseNlp {
  public:
@@ -53,9 +61,9 @@ class SplineNlp final : public SparseNlp {
   SplineNlp(const Problem& problem, detail::KnotLayout layout, double time_unit, double minimum_piece_duration,
             SpeedBound speed_bound = SpeedBound::exact);
   /// The same with the speed bound chosen per joint and piece: `exact_pieces[j * piece_count + i]` nonzero makes
-  /// joint j's piece i exact, the others conservative.
+  /// joint j's piece i exact, the others conservative, with or without their midpoint rows.
   SplineNlp(const Problem& problem, detail::KnotLayout layout, double time_unit, double minimum_piece_duration,
-            std::vector<char> exact_pieces);
+            std::vector<char> exact_pieces, MidpointRows midpoint_rows = MidpointRows::kept);
 
   int variable_count() const override { return variable_count_; }
   int constraint_count() const override { return static_cast<int>(rows_.size()); }
@@ -124,6 +132,7 @@ class SplineNlp final : public SparseNlp {
   double time_unit_;
   double minimum_piece_duration_;
   std::vector<char> exact_pieces_;  // per joint and piece: the exact speed rows (else the conservative ones)
+  MidpointRows midpoint_rows_;
   std::vector<int> margin_slot_;    // per joint and piece: its index among the exact ones, -1 if conservative
   int exact_count_ = 0;
   std::vector<int> extra_slot_;  // per knot: its index among the extra knots, -1 for a waypoint
