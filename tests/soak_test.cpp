@@ -131,6 +131,18 @@ TEST(SampledCheck, JudgesPassageOnLongTrajectoriesAtTheirTimeResolution) {
   }
 }
 
+TEST(SampledCheck, JudgesAWaypointMergedIntoTheEndWithTheEndsEvaluationRounding) {
+  // Soak 9/793049: waypoints 43 and 44 are 1.6e-12 rad apart, so the end holds both. quintic-stop's last segment
+  // reaches an end velocity of 642 rad/s at 0.016 rad/s^2 by swinging out to 2.2e7 rad, and its end position carries
+  // 1.15e-7 rad of evaluation rounding, which both checks allow at the end; the passage of waypoint 43 was held to
+  // 1.05e-7 rad and reported as missed, a false violation of the 2026-12-21 soak.
+  const SoakProblem drawn = draw_soak_problem(9, 793049);
+  const SolveResult result = solve(drawn.problem, "quintic-stop");
+  ASSERT_TRUE(result.is_usable()) << result.status;
+  EXPECT_GT(result.check.end_position_error, 1e-7);
+  EXPECT_EQ(sampled_check_failure(result.trajectory, drawn.problem), "");
+}
+
 TEST(SampledCheck, CatchesAJumpAndWaypointsOutOfOrder) {
   const Problem problem = square_corner(0.0);
   const SolveResult result = solve(problem, "trapezoid-stop");

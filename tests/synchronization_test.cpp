@@ -299,5 +299,20 @@ TEST(PhaseSynchronization, RandomStatesRunStraightWithinTheLimits) {
   }
 }
 
+TEST(PhaseSynchronization, AnEndVelocityAtItsLimitAndParallelWithinRoundingRunsOnTheLine) {
+  // Soak 9/852189's last segment (trapezoid-stop threw): joint 0 ends at its velocity limit, the end velocity is
+  // parallel to the line within 5.9e-13 of its size, and its path speed is 1.007e-12 above the line's limit.
+  const SegmentEnds ends{Eigen::Vector3d(0.564668, 0.203798, 0.054394), Eigen::Vector3d(0.523266, 0.177541, 0.125108),
+                         Eigen::Vector3d::Zero(),
+                         Eigen::Vector3d(-0.047546940813952825, -0.0301540994385377, 0.08120946748277849)};
+  const JointLimits limits{Eigen::Vector3d(0.047546940813952825, 0.13988120137860624, 13.014805140710516),
+                           Eigen::Vector3d(17.175287625669025, 3.5887943038530548, 0.057221167960785475)};
+  const PhaseSynchronization line = synchronize_in_phase(ends, limits);
+  ASSERT_TRUE(line.is_possible()) << line.status.message();
+  EXPECT_EQ(line.path_profile.phase_start_velocities[3], line.path_velocity_limit);
+  expect_passes_exact_check(line.trajectory, ends, limits, "end velocity at the limit");
+  expect_straight(line.trajectory, ends, "end velocity at the limit");
+}
+
 }  // namespace
 }  // namespace toptraj

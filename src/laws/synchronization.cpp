@@ -178,6 +178,11 @@ PhaseSynchronization synchronize_in_phase(const SegmentEnds& ends, const JointLi
   }
   result.path_velocity_limit = velocity_limit;
   result.path_acceleration_limit = acceleration_limit;
+  // A boundary velocity at its joint's limit and parallel to the line within kParallelTolerance can have a path
+  // speed above the line's limit by about that tolerance (soak 9/852189: 1.007e-12 relative, above the law's
+  // 1e-12 slack). Each joint then moves at most that rounding away from the given velocity.
+  start_speed = std::min(start_speed, velocity_limit);
+  end_speed = std::min(end_speed, velocity_limit);
   result.path_profile = minimum_time_profile({result.length, start_speed, end_speed, velocity_limit, acceleration_limit});
 
   const double duration = result.path_profile.duration();

@@ -213,9 +213,12 @@ std::string check_passage(const SampledTrajectory& sampled, const Problem& probl
   // speed times that: on trajectories of 1e6 s and more (soak problems with tiny accelerations) it exceeds the
   // exact check's 1e-9 rad, which evaluates each piece in its own time.
   const double time_rounding = 4.0 * std::numeric_limits<double>::epsilon() * (samples.empty() ? 0.0 : samples.back().time);
+  // And each position carries its piece's evaluation rounding, as at the ends (check_boundary): on a trajectory
+  // that swings out to 2e7 rad (soak 9/793049, an end velocity of 642 rad/s at 0.016 rad/s^2) it is 1e-7 rad at
+  // a waypoint merged into the end.
   const double allowed = problem.tolerance + options.deviation_slack +
                          2e-12 * std::max(1.0, problem.waypoints.cwiseAbs().maxCoeff()) +  // merged repeats
-                         top_speed * time_rounding;
+                         top_speed * time_rounding + terms_rounding(sampled.trajectory(), 0, options.rounding_ulps);
   std::vector<Eigen::VectorXd> positions;
   positions.reserve(samples.size());
   for (const Sample& sample : samples) positions.push_back(sampled.state(sample, 0));
