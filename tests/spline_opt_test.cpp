@@ -629,6 +629,20 @@ TEST(SplineOpt, BoundaryVelocitiesAtTheLimitUnderAJerkLimitGetAStartWithShortEnd
   EXPECT_LT(result.trajectory.duration(), result.nlp.warm_start_duration);
 }
 
+// With a jerk limit the warm start is also stretched piece by piece (locally_scaled_durations in
+// src/methods/spline_opt_method.cpp): the uniform stretch of the closed-form starts is set by their tightest piece
+// and started 34-35 % above the answer on the 10-waypoint jerk walks of seeds 0 and 1 (docs/performance.md,
+// "Session 13"), the piece-by-piece one 9-10 % above it.
+TEST(SplineOpt, JerkLimitedStartsAreStretchedPieceByPiece) {
+  for (const int seed : {0, 1}) {
+    const Problem walk = with_jerk(bench::arm_walk(10, seed), 7500.0);
+    const SolveResult result = solve(walk, "spline-opt");
+    ASSERT_EQ(result.termination, Termination::success) << result.status;
+    EXPECT_EQ(result.check.first_failure(walk), "");
+    EXPECT_LT(result.nlp.warm_start_duration, 1.2 * result.trajectory.duration()) << "seed " << seed;
+  }
+}
+
 // Copies of waypoints 1e-8 rad away, within the tolerance of 1e-7: the NLP runs on the waypoints without them, so
 // the answer is the one of the problem without the copies (before the rule, such copies sent Ipopt into thousands
 // of iterations), and it passes each copy within its distance.

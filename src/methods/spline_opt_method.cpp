@@ -108,6 +108,68 @@ std::optional<WarmSpline> scaled_into_limits(const Problem& problem, const KnotL
   return std::nullopt;
 }
 
+// The locally stretched start (jerk limit only; docs/spline-opt.md, "Warm starts"): this many rounds, each solving
+// the spline and scaling every piece by the square root of its own limit ratio (piece_limit_ratios), by at most
+// kLocalScalingStep either way and to no less than kLocalScalingFloor of its first duration. Measured on the
+// jerk-limited walks (docs/performance.md, "Session 13"): 10 rounds start 5-15 % above the conservative optimum at
+// 10 to 1,000 waypoints (the uniform stretch 9-43 %); 5, 20 or 40 rounds took about as many iterations or more.
+// Without a jerk limit the same start took more iterations and ended in other local optima (up to 5e-4 longer).
+constexpr int kLocalScalingRounds = 10;
+constexpr double kLocalScalingExponent = 0.5;
+constexpr double kLocalScalingStep = 2.0;
+constexpr double kLocalScalingFloor = 0.01;
+
+// Per piece of `spline`, the largest over the joints of its limit ratios, each as the uniform stretch it would
+// need on its own: the conservative speed bound's control points over the velocity limit (so that the start is
+// feasible for the conservative run, nlp/spline_nlp.hpp), the square root of the knot accelerations' ratio, the
+// cube root of the jerk's.
+std::vector<double> piece_limit_ratios(const Problem& problem, const KnotSpline& spline) {
+  const std::size_t pieces = spline.durations.size();
+  std::vector<double> ratios(pieces, 0.0);
+  for (Eigen::Index j = 0; j < spline.velocities.rows(); ++j) {
+    const double max_velocity = problem.limits.velocity(j), max_acceleration = problem.limits.acceleration(j);
+    for (std::size_t i = 0; i < pieces; ++i) {
+      const Eigen::Index k = static_cast<Eigen::Index>(i);
+      const double h = spline.durations[i];
+      const double v0 = spline.velocities(j, k), v1 = spline.velocities(j, k + 1);
+      const double a0 = spline.accelerations(j, k), a1 = spline.accelerations(j, k + 1);
+      double speed = std::max(std::abs(v0), std::abs(v1));
+      for (const double point : {v0 + a0 * h / 4.0, v0 + (3.0 * a0 + a1) * h / 8.0, v1 - a1 * h / 4.0})
+        speed = std::max(speed, std::abs(point));
+      double ratio = std::max(speed / max_velocity, std::sqrt(std::max(std::abs(a0), std::abs(a1)) / max_acceleration));
+      if (problem.limits.has_jerk()) ratio = std::max(ratio, std::cbrt(std::abs(a1 - a0) / h / problem.limits.jerk(j)));
+      ratios[i] = std::max(ratios[i], ratio);
+    }
+  }
+  return ratios;
+}
+
+// `durations` stretched piece by piece: kLocalScalingRounds rounds of piece_limit_ratios() (one tight piece no
+// longer slows every other), then one uniform stretch until no ratio exceeds 1 (repeated: boundary velocities do
+// not scale). The caller checks the result exactly (scaled_into_limits).
+std::vector<double> locally_scaled_durations(const Problem& problem, const KnotLayout& layout, std::vector<double> durations) {
+  const std::vector<double> first = durations;
+  for (int round = 0; round < kLocalScalingRounds; ++round) {
+    const std::optional<KnotSpline> spline = solve_knot_spline(problem, layout, durations, ends_of(problem));
+    if (!spline) return first;
+    const std::vector<double> ratios = piece_limit_ratios(problem, *spline);
+    for (std::size_t i = 0; i < durations.size(); ++i) {
+      const double factor = std::clamp(std::pow(ratios[i], kLocalScalingExponent), 1.0 / kLocalScalingStep, kLocalScalingStep);
+      durations[i] = std::max(durations[i] * factor, kLocalScalingFloor * first[i]);
+    }
+  }
+  for (int round = 0; round < kMaxScalingRounds; ++round) {
+    const std::optional<KnotSpline> spline = solve_knot_spline(problem, layout, durations, ends_of(problem));
+    if (!spline) return first;
+    const std::vector<double> ratios = piece_limit_ratios(problem, *spline);
+    const double worst = *std::max_element(ratios.begin(), ratios.end());
+    if (!std::isfinite(worst)) return first;
+    if (worst <= 1.0) break;
+    for (double& duration : durations) duration *= worst * (1.0 + 1e-12);
+  }
+  return durations;
+}
+
 std::vector<double> segment_durations_of(const Trajectory& trajectory) {
   std::vector<double> durations;
   const std::vector<double>& times = trajectory.waypoint_times();
@@ -141,9 +203,10 @@ std::vector<double> with_short_end_pieces(const KnotLayout& layout, std::span<co
 // stretch reaches the limits (docs/reliability.md).
 constexpr double kShortEndPieceShare = 0.1;
 
-// The shorter of the two closed-form starts: cubic-spline's segment durations (its clamped spline of §2.3 is a
+// The shortest of the closed-form starts: cubic-spline's segment durations (its clamped spline of §2.3 is a
 // member when there is no jerk limit) and trapezoid-stop's, each split evenly among its pieces and scaled into the
-// limits; when neither passes, the same with short end pieces (with_short_end_pieces).
+// limits, and with a jerk limit the shorter of them also stretched piece by piece (locally_scaled_durations);
+// when neither passes, the same with short end pieces (with_short_end_pieces).
 std::optional<WarmSpline> best_warm_start(const Problem& problem, const KnotLayout& layout, const SolveOptions& options,
                                           std::string& why) {
   Problem without_jerk = problem;
@@ -174,6 +237,14 @@ std::optional<WarmSpline> best_warm_start(const Problem& problem, const KnotLayo
           nullptr, kUnlimitedStretch, rejected);
       if (!candidate) why += std::string(name) + (short_end_pieces ? " durations, short end pieces: " : " durations: ") + rejected + "; ";
       else if (!best || candidate->checked.duration < best->checked.duration) best = std::move(candidate);
+    }
+    if (best && !short_end_pieces && problem.limits.has_jerk()) {
+      std::string rejected;
+      std::optional<WarmSpline> local = scaled_into_limits(
+          problem, layout, locally_scaled_durations(problem, layout, best->spline.durations), nullptr, kUnlimitedStretch,
+          rejected);
+      if (!local) why += "the shortest start stretched piece by piece: " + rejected + "; ";
+      else if (local->checked.duration < best->checked.duration) best = std::move(local);
     }
     if (best) break;
   }
