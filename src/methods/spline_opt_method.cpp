@@ -113,7 +113,7 @@ std::optional<WarmSpline> scaled_into_limits(const Problem& problem, const KnotL
 // kLocalScalingStep either way and to no less than kLocalScalingFloor of its first duration. Measured on the
 // jerk-limited walks (docs/performance.md, "Session 13"): 10 rounds start 5-15 % above the conservative optimum at
 // 10 to 1,000 waypoints (the uniform stretch 9-43 %); 5, 20 or 40 rounds took about as many iterations or more.
-// Without a jerk limit the same start took more iterations and ended in other local optima (up to 5e-4 longer).
+// Without a jerk limit the same start moved bundled answers into other local optima, 4 of them longer (up to 1.2 %).
 constexpr int kLocalScalingRounds = 10;
 constexpr double kLocalScalingExponent = 0.5;
 constexpr double kLocalScalingStep = 2.0;
