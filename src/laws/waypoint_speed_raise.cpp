@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "laws/reachable_distance.hpp"
+
 namespace toptraj {
 namespace {
 
@@ -17,14 +19,11 @@ struct SegmentEnd {
   double known = 0.0;             // [rad/s]
 };
 
-// The nearest distance the joint can cover in the duration between `known` and `speed` (docs/trapezoid-opt.md,
-// "Reachable distances", mirrored): it brakes from both ends towards a dip of (known + speed - a T) / 2, coasting at
-// -vmax where the dip would pass it. Nondecreasing in `speed` where |speed - known| <= a T.
-double nearest_reach(const SegmentEnd& s, double speed) {
-  const double a = s.max_acceleration, T = s.duration, vmax = s.max_velocity, known = s.known;
-  if (a * T - known - speed <= 2.0 * vmax)
-    return (known + speed) * T / 2.0 - a * T * T / 4.0 + (speed - known) * (speed - known) / (4.0 * a);
-  return -vmax * T + ((vmax + known) * (vmax + known) + (vmax + speed) * (vmax + speed)) / (2.0 * a);
+// The nearest distance the joint can cover in the duration between `known` and `speed` (it brakes from both ends
+// towards a dip of (known + speed - a T) / 2, coasting at -vmax where the dip would pass it). Nondecreasing in
+// `speed` where |speed - known| <= a T.
+double nearest_reach_at(const SegmentEnd& s, double speed) {
+  return nearest_reach(s.known, speed, s.duration, s.max_acceleration, s.max_velocity).value;
 }
 
 // A raise stops this fraction of the velocity limit short of a row's edge (the nearest reach equal to the distance,
@@ -44,18 +43,18 @@ bool is_tight(const BangCoastBangProfile& profile, double max_velocity) {
 }
 
 // The largest speed >= `speed` (whose rows hold) at which the rows still hold: at most vmax and, kRowMargin short of
-// the edges, known + a T and the nearest reach at the distance (in closed form on whichever piece of nearest_reach()
+// the edges, known + a T and the nearest reach at the distance (in closed form on whichever piece of nearest_reach_at()
 // it crosses on).
 double largest_speed_from(const SegmentEnd& s, double speed) {
   const double a = s.max_acceleration, T = s.duration, vmax = s.max_velocity, known = s.known, d = s.distance;
   const double margin = kRowMargin * vmax;
   const double highest = std::min(vmax, known + a * T - margin);
   if (!(highest > speed)) return speed;
-  if (nearest_reach(s, highest + margin) <= d) return highest;
-  if (!(nearest_reach(s, speed + margin) <= d)) return speed;  // at the edge already: no room
+  if (nearest_reach_at(s, highest + margin) <= d) return highest;
+  if (!(nearest_reach_at(s, speed + margin) <= d)) return speed;  // at the edge already: no room
   const double dip_at_limit = a * T - known - 2.0 * vmax;  // below this speed the dip coasts at -vmax
   double crossing = 0.0;
-  if (dip_at_limit > speed && (dip_at_limit >= highest || nearest_reach(s, dip_at_limit) >= d))
+  if (dip_at_limit > speed && (dip_at_limit >= highest || nearest_reach_at(s, dip_at_limit) >= d))
     crossing = -vmax + std::sqrt(std::max(0.0, 2.0 * a * (d + vmax * T) - (vmax + known) * (vmax + known)));
   else  // (x - known)^2 / (4a) + (x - known) T / 2 + known T - a T^2 / 4 = d, the root with x - known >= -a T
     crossing = known - a * T + std::sqrt(std::max(0.0, 2.0 * a * a * T * T - 4.0 * a * known * T + 4.0 * a * d));

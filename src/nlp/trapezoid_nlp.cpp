@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "laws/reachable_distance.hpp"
+
 namespace toptraj {
 namespace {
 
@@ -14,54 +16,6 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Segment durations are bounded below by this share of the time the fastest coast would need: never active, it
 // only keeps the solver away from T = 0.
 constexpr double kDurationLowerBoundShare = 0.5;
-
-// A reach (the farthest or the nearest distance, scaled, see the header) with its derivatives in (T, v0, v1).
-struct Reach {
-  double value = 0.0;
-  double d_t = 0.0, d_v0 = 0.0, d_v1 = 0.0;
-  double h_tt = 0.0, h_tv0 = 0.0, h_tv1 = 0.0, h_v0v0 = 0.0, h_v1v1 = 0.0, h_v0v1 = 0.0;
-};
-
-// Farthest distance from v0 to v1 in the time T with acceleration limit a and velocity limit 1. Inlined into every
-// caller, so that one which reads only the value (constraints()) computes only the value.
-[[gnu::always_inline]] inline Reach farthest_reach(double v0, double v1, double t, double a) {
-  Reach r;
-  if (a * t + v0 + v1 <= 2.0) {  // triangle: the peak (a T + v0 + v1) / 2 stays within the limit
-    const double w = v1 - v0;
-    r.value = a * t * t / 4.0 + (v0 + v1) * t / 2.0 - w * w / (4.0 * a);
-    r.d_t = (a * t + v0 + v1) / 2.0;
-    r.d_v0 = t / 2.0 + w / (2.0 * a);
-    r.d_v1 = t / 2.0 - w / (2.0 * a);
-    r.h_tt = a / 2.0;
-    r.h_tv0 = r.h_tv1 = 0.5;
-    r.h_v0v0 = r.h_v1v1 = -1.0 / (2.0 * a);
-    r.h_v0v1 = 1.0 / (2.0 * a);
-  } else {  // trapezoid: coast at the limit
-    r.value = t - ((1.0 - v0) * (1.0 - v0) + (1.0 - v1) * (1.0 - v1)) / (2.0 * a);
-    r.d_t = 1.0;
-    r.d_v0 = (1.0 - v0) / a;
-    r.d_v1 = (1.0 - v1) / a;
-    r.h_v0v0 = r.h_v1v1 = -1.0 / a;
-  }
-  return r;
-}
-
-// Nearest distance: the mirror image of the farthest, -farthest(-v0, -v1, T).
-[[gnu::always_inline]] inline Reach nearest_reach(double v0, double v1, double t, double a) {
-  const Reach f = farthest_reach(-v0, -v1, t, a);
-  Reach r;
-  r.value = -f.value;
-  r.d_t = -f.d_t;
-  r.d_v0 = f.d_v0;
-  r.d_v1 = f.d_v1;
-  r.h_tt = -f.h_tt;
-  r.h_tv0 = f.h_tv0;
-  r.h_tv1 = f.h_tv1;
-  r.h_v0v0 = -f.h_v0v0;
-  r.h_v1v1 = -f.h_v1v1;
-  r.h_v0v1 = -f.h_v0v1;
-  return r;
-}
 
 }  // namespace
 
@@ -135,8 +89,8 @@ void TrapezoidNlp::constraints(std::span<const double> x, std::span<double> valu
     const double t = x[duration_index(i)];
     for (int j = 0; j < joint_count_; ++j) {
       const double v0 = value(velocity_at(i, j), x), v1 = value(velocity_at(i + 1, j), x), a = acceleration_limits_(j);
-      values[first_row(i, j)] = farthest_reach(v0, v1, t, a).value;
-      values[first_row(i, j) + 1] = nearest_reach(v0, v1, t, a).value;
+      values[first_row(i, j)] = farthest_reach(v0, v1, t, a, 1.0).value;
+      values[first_row(i, j) + 1] = nearest_reach(v0, v1, t, a, 1.0).value;
     }
   }
 }
@@ -149,7 +103,7 @@ void TrapezoidNlp::visit_jacobian(std::span<const double> x, Emit&& emit) const 
       const Velocity start = velocity_at(i, j), end = velocity_at(i + 1, j);
       const double v0 = value(start, x), v1 = value(end, x), a = acceleration_limits_(j);
       const int row = first_row(i, j);
-      const Reach farthest = farthest_reach(v0, v1, x[t], a), nearest = nearest_reach(v0, v1, x[t], a);
+      const Reach farthest = farthest_reach(v0, v1, x[t], a, 1.0), nearest = nearest_reach(v0, v1, x[t], a, 1.0);
       int r = row;
       for (const Reach* reach : {&farthest, &nearest}) {
         if (start.index >= 0) emit(r, start.index, reach->d_v0);
@@ -170,7 +124,7 @@ void TrapezoidNlp::visit_hessian(std::span<const double> x, std::span<const doub
   auto weighted = [&](int segment, int joint) {
     const double t = x[duration_index(segment)], a = acceleration_limits_(joint);
     const double v0 = value(velocity_at(segment, joint), x), v1 = value(velocity_at(segment + 1, joint), x);
-    const Reach f = farthest_reach(v0, v1, t, a), n = nearest_reach(v0, v1, t, a);
+    const Reach f = farthest_reach(v0, v1, t, a, 1.0), n = nearest_reach(v0, v1, t, a, 1.0);
     const double lf = multipliers[first_row(segment, joint)], ln = multipliers[first_row(segment, joint) + 1];
     Reach w;
     w.h_tt = lf * f.h_tt + ln * n.h_tt;
