@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "test_support.hpp"
 
@@ -267,6 +269,38 @@ TEST(TrajectoryCheck, AJerkLimitAllowsNoAccelerationStepAtABreakpoint) {
   EXPECT_NEAR(check.max_acceleration_jump, 2.0, kExact);
   EXPECT_NE(check.first_failure(limited).find("max_acceleration_jump"), std::string::npos) << check.first_failure(limited);
   EXPECT_TRUE(check.passes(problem)) << check.first_failure(problem);
+}
+
+// distance_to_trajectory() skips the pieces that its lower bound shows cannot come nearer than the nearest so far:
+// on random quintic pieces and points near and far from the curve it is never farther than a dense sampling's
+// nearest sample (a skipped piece that held the nearest point would make it so), nor nearer than what the speed
+// allows between two samples.
+TEST(TrajectoryCheck, DistanceWithSkippedPiecesIsTheNearestSample) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0), duration(0.05, 0.5), offset(-0.3, 0.3);
+  for (int draw = 0; draw < 10; ++draw) {
+    Trajectory trajectory(3);
+    for (int piece = 0; piece < 12; ++piece) {
+      PieceCoefficients coefficients(3, kMaxPieceDegree + 1);
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k <= kMaxPieceDegree; ++k) coefficients(j, k) = coefficient(rng);
+      trajectory.append_piece(duration(rng), coefficients);
+    }
+    const double end = trajectory.duration();
+    constexpr int kSamples = 20000;
+    double fastest = 0.0;
+    for (int s = 0; s <= kSamples; ++s) fastest = std::max(fastest, trajectory.velocity_at(end * s / kSamples).norm());
+    for (int point_draw = 0; point_draw < 5; ++point_draw) {
+      Eigen::VectorXd point = trajectory.position_at(end * (point_draw + 0.5) / 5.0);
+      for (int j = 0; j < 3; ++j) point(j) += point_draw * offset(rng);
+      double nearest_sample = std::numeric_limits<double>::infinity();
+      for (int s = 0; s <= kSamples; ++s)
+        nearest_sample = std::min(nearest_sample, (trajectory.position_at(end * s / kSamples) - point).norm());
+      const double distance = distance_to_trajectory(trajectory, point, 0.0, end);
+      EXPECT_LE(distance, nearest_sample + 1e-12) << "draw " << draw << ", point " << point_draw;
+      EXPECT_GE(distance, nearest_sample - fastest * end / kSamples) << "draw " << draw << ", point " << point_draw;
+    }
+  }
 }
 
 }  // namespace

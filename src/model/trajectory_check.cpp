@@ -238,19 +238,68 @@ void for_each_piece_in(const Trajectory& trajectory, double begin_time, double e
   }
 }
 
-}  // namespace
+// Rounding allowance of distance_lower_bound(), relative to the sizes it is computed from: the distances at the
+// candidates are computed with a relative error of a few epsilon of those sizes, many orders of magnitude less.
+constexpr double kLowerBoundRounding = 1e-10;
 
-double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorXd& point, double begin_time,
-                              double end_time) {
+// A lower bound [rad] of the distance from `point` over a piece's local times [lower, upper] (0 <= lower <= upper),
+// below every distance norm_of_difference_at() computes there: the distance is 1-Lipschitz in the position, so at
+// any time it is at least the distance at either end less the path length to that end; the mean of the two is at
+// least the mean of the ends' distances less half the path length, and the path length is at most (upper - lower)
+// times the largest speed, per joint at most the sum of k |c_k| upper^(k-1). Less a rounding allowance; NaN when
+// the piece or the point is not finite (so that nothing is skipped on its account).
+double distance_lower_bound(const Trajectory& trajectory, int piece, double lower, double upper, const Eigen::VectorXd& point) {
+  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
+  double squared_speed = 0.0;
+  for (int j = 0; j < trajectory.joint_count(); ++j) {
+    double speed = 0.0, power = 1.0;
+    for (int k = 1; k < kCoefficientCount; ++k, power *= upper) speed += k * std::abs(coefficients(j, k)) * power;
+    squared_speed += speed * speed;
+  }
+  const double path = (upper - lower) * std::sqrt(squared_speed);
+  const double at_lower = norm_of_difference_at(trajectory, piece, lower, point);
+  const double at_upper = norm_of_difference_at(trajectory, piece, upper, point);
+  const double size = 1.0 + point.cwiseAbs().maxCoeff() + at_lower + at_upper + path;
+  return 0.5 * (at_lower + at_upper - path) - kLowerBoundRounding * size;
+}
+
+// The smallest distance [rad] from `point` over [begin_time, end_time], as distance_to_trajectory() defines it (the
+// least of the distances at every piece's distance_candidates()), the piece at `first_time` measured first. The same
+// value whatever `first_time` is: a piece whose distance_lower_bound() exceeds the least distance so far cannot lower
+// it and is skipped, and nothing can lower a distance of 0.
+double nearest_distance(const Trajectory& trajectory, const Eigen::VectorXd& point, double begin_time, double end_time,
+                        double first_time) {
   double best = std::numeric_limits<double>::infinity();
-  for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+  const auto measure = [&](int piece, double lower, double upper) {
+    if (distance_lower_bound(trajectory, piece, lower, upper, point) > best) return;
     DistanceCandidates candidates;
     const int count = distance_candidates(trajectory, piece, point, lower, upper, candidates);
     for (const double tau : std::span(candidates).first(static_cast<std::size_t>(count)))
       best = std::min(best, norm_of_difference_at(trajectory, piece, tau, point));
-    return true;
+  };
+  int first = -1;  // the piece measured first, once it has been
+  if (trajectory.piece_count() > 0) {
+    const double begin = std::clamp(begin_time, 0.0, trajectory.duration());
+    const int at = trajectory.piece_index_at(std::clamp(first_time, begin, std::clamp(end_time, begin, trajectory.duration())));
+    for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+      if (piece != at) return piece < at;
+      measure(piece, lower, upper);
+      first = piece;
+      return false;
+    });
+  }
+  for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+    if (piece != first) measure(piece, lower, upper);
+    return best != 0.0;
   });
   return best;
+}
+
+}  // namespace
+
+double distance_to_trajectory(const Trajectory& trajectory, const Eigen::VectorXd& point, double begin_time,
+                              double end_time) {
+  return nearest_distance(trajectory, point, begin_time, end_time, begin_time);
 }
 
 namespace {
@@ -261,6 +310,8 @@ double earliest_time_within(const Trajectory& trajectory, const Eigen::VectorXd&
                             double end_time) {
   double found = std::max(begin_time, std::min(end_time, trajectory.duration()));
   for_each_piece_in(trajectory, begin_time, end_time, [&](int piece, double lower, double upper) {
+    // No distance computed on a piece whose lower bound exceeds the radius is within it.
+    if (distance_lower_bound(trajectory, piece, lower, upper, point) > radius) return true;
     DistanceCandidates candidates;
     const int count = distance_candidates(trajectory, piece, point, lower, upper, candidates);
     const auto within = [&](double tau) { return norm_of_difference_at(trajectory, piece, tau, point) <= radius; };
@@ -372,7 +423,7 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
     const double begin_time = std::max(local_search ? times[i - 1] : 0.0, previous_passed);
     const double end_time = local_search ? times[i + 1] : end;
     const Eigen::VectorXd point = problem.waypoints.col(i);
-    const double deviation = distance_to_trajectory(trajectory, point, begin_time, end_time);
+    const double deviation = nearest_distance(trajectory, point, begin_time, end_time, local_search ? times[i] : begin_time);
     check.waypoint_deviations[i] = error_or_infinity(deviation);
     check.max_deviation = std::max(check.max_deviation, check.waypoint_deviations[i]);
     if (std::isfinite(deviation))
