@@ -349,6 +349,36 @@ TEST(TrapezoidOpt, SearchDirectionsWithoutKktResiduals) {
   for (const NlpRunOptions& run : asked) EXPECT_TRUE(run.fast_step_computation);
 }
 
+// NlpRunOptions::steep_barrier_decrease and bound_multiplier_step_for_constraints: trapezoid-opt asks for both on
+// every run, and Ipopt's answer from the same start stays the one without them to 1e-9 (docs/performance.md,
+// "Session 13": fewer iterations on the walks and the bundled sets).
+TEST(TrapezoidOpt, SteepBarrierDecreaseAndBoundMultiplierStepKeepTheAnswer) {
+  const Problem walk = bench::arm_walk(10, 6);
+  const TrapezoidNlp nlp(walk);
+  const Eigen::MatrixXd stop = stop_waypoint_velocities(walk);
+  const std::vector<double> start = nlp.variables_from_timing(stop, time_waypoint_velocities(walk, stop));
+  NlpRunOptions options;
+  options.warm_start = true;
+  options.unpivoted_kkt_factorization = true;
+  options.fast_step_computation = true;
+  std::vector<NlpRun> runs;
+  for (bool steep : {false, true}) {
+    options.steep_barrier_decrease = options.bound_multiplier_step_for_constraints = steep;
+    runs.push_back(detail::ipopt_backend().solve(nlp, start, options));
+    ASSERT_TRUE(runs.back().converged) << runs.back().status;
+  }
+  EXPECT_NEAR(nlp.objective(runs[1].solution), nlp.objective(runs[0].solution), 1e-9 * nlp.objective(runs[0].solution));
+  EXPECT_NE(runs[1].solution, runs[0].solution) << "the options changed nothing";
+
+  const OptionRecordingBackend recording;
+  SolveOptions solve_options;
+  solve_options.nlp_backend = &recording;
+  solve_ok(walk, solve_options);
+  const std::vector<NlpRunOptions> asked = recording.runs();
+  ASSERT_FALSE(asked.empty());
+  for (const NlpRunOptions& run : asked) EXPECT_TRUE(run.steep_barrier_decrease && run.bound_multiplier_step_for_constraints);
+}
+
 TEST(TrapezoidOpt, IterationLimitFallsBackHonestlyToTheWarmStart) {
   const Problem square = make_problem({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}}, {1, 1}, {1, 1}, 0.0);
   SolveOptions options;

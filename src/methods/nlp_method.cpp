@@ -90,6 +90,8 @@ GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, co
   run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
   run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
   run_options.fast_step_computation = parts.fast_step_computation;
+  run_options.steep_barrier_decrease = parts.steep_barrier_decrease;
+  run_options.bound_multiplier_step_for_constraints = parts.bound_multiplier_step_for_constraints;
   run_options.max_iterations = options.max_iterations;
   run_options.max_solve_time = options.max_solve_time;
   GuardedRun guarded;

@@ -61,6 +61,9 @@ struct NlpMethodParts {
   bool accept_unpivoted_stall = false;       ///< NlpRunOptions::accept_unpivoted_stall for every run
   bool constant_jacobian_regularization = false;  ///< NlpRunOptions::constant_jacobian_regularization for every run
   bool fast_step_computation = false;  ///< NlpRunOptions::fast_step_computation for every run
+  bool steep_barrier_decrease = false;  ///< NlpRunOptions::steep_barrier_decrease for every run
+  /// NlpRunOptions::bound_multiplier_step_for_constraints for every run
+  bool bound_multiplier_step_for_constraints = false;
   /// The warm start is believed to be within a small fraction of the optimum with the right active set: the
   /// solver may start as from there (NlpRunOptions::near_optimal_start), and NlpSolver::automatic may take SLSQP.
   bool near_optimal_start = false;

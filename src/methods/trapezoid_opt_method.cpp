@@ -122,6 +122,12 @@ MethodOutcome solve_from(const Problem& problem, const TimedVelocities& start, c
       // walk, the same iterations on every walk and answers within 1e-9 on the bundled sets and 324 generated
       // problems (docs/performance.md, "Session 11").
       parts.fast_step_computation = true;
+      // From the raised start the barrier goes from 1e-6 to its floor by way of 1.6e-11 instead of 1e-9, and the
+      // constraint multipliers take the bound multipliers' step: walks' iterations 125 -> 120, 167 -> 149, 212 -> 173
+      // at 10 / 100 / 1,000 waypoints (seeds 1-7), bundled sets 8,880 -> 7,608, no answer longer than 1e-9; either
+      // alone sent bundled problems to longer answers (docs/performance.md, "Session 13").
+      parts.steep_barrier_decrease = true;
+      parts.bound_multiplier_step_for_constraints = true;
       parts.checked_solution = [&problem, &formulation = *nlp](std::span<const double> x, std::string& rejected) {
         // The closed form re-times the solver's waypoint velocities: each segment as short as they allow.
         return checked_trajectory(problem, [&] {

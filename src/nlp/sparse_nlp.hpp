@@ -73,6 +73,13 @@ struct NlpRunOptions {
   /// residuals to decide on iterative refinement (Ipopt's fast_step_computation). Set only where measured to give
   /// the same answers to 1e-9 (docs/performance.md: trapezoid-opt, 13 % of a 1,000-waypoint solve).
   bool fast_step_computation = false;
+  /// With warm_start, Ipopt: the monotone barrier update's superlinear decrease with the power 1.8 instead of Ipopt's
+  /// 1.5 (from mu_init 1e-6: 1e-6, 1.6e-11, then the floor 9.1e-12 instead of 1e-6, 1e-9, 9.1e-12). Measured with
+  /// bound_multiplier_step_for_constraints only (trapezoid-opt, docs/performance.md, "Session 13").
+  bool steep_barrier_decrease = false;
+  /// With warm_start, Ipopt: the constraint multipliers take the bound multipliers' step length instead of the primal
+  /// one (alpha_for_y bound-mult). Measured with steep_barrier_decrease only (trapezoid-opt).
+  bool bound_multiplier_step_for_constraints = false;
 };
 
 /// What one solver run returned.

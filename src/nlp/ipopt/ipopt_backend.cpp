@@ -291,6 +291,11 @@ void set_run_options(Ipopt::OptionsList& list, const NlpRunOptions& options, Kkt
                        options.constant_jacobian_regularization && kkt_solver == KktSolver::suitesparse_ldl ? 0.0 : 0.25);
   // NlpRunOptions::fast_step_computation: no residuals of the KKT system, so no iterative refinement on their account.
   list.SetStringValue("fast_step_computation", options.fast_step_computation ? "yes" : "no");
+  // NlpRunOptions::steep_barrier_decrease and bound_multiplier_step_for_constraints, from a warm start (not from a
+  // stalled run's point and multipliers); Ipopt's defaults otherwise.
+  const bool from_warm_point = options.warm_start && !with_multipliers;
+  list.SetNumericValue("mu_superlinear_decrease_power", from_warm_point && options.steep_barrier_decrease ? 1.8 : 1.5);
+  list.SetStringValue("alpha_for_y", from_warm_point && options.bound_multiplier_step_for_constraints ? "bound-mult" : "primal");
 }
 
 // A fresh application with the fixed options, initialized; null when Ipopt rejects the options.
