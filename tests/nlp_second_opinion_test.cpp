@@ -28,8 +28,10 @@ struct FallbackOfIpopt {
 // automatic does not take first on these (it does only from a near-optimal start, which they do not have).
 TEST(NlpSecondOpinion, SlsqpAnswersWhereIpoptFallsBack) {
   // Soak problem 8/1467 (trapezoid-opt, Ipopt's iteration limit) was a case until session 12: from the raised start
-  // Ipopt answers it itself, with SLSQP's answer (1.31504 s; docs/performance.md, "Session 12").
-  const std::vector<FallbackOfIpopt> cases = {{10, 2761, "blend-opt"}, {8, 3177, "trapezoid-opt"}};
+  // Ipopt answers it itself, with SLSQP's answer (1.31504 s; docs/performance.md, "Session 12"); so does 8/3177
+  // (Infeasible_Problem_Detected before) since session 13's barrier options: 0.592364 s (SLSQP's: 0.59236 s), in 440 Ipopt
+  // iterations (docs/performance.md, "Session 13").
+  const std::vector<FallbackOfIpopt> cases = {{10, 2761, "blend-opt"}};
   for (const FallbackOfIpopt& c : cases) {
     const std::string context = std::string(c.method) + " on soak problem " + std::to_string(c.seed) + "/" + std::to_string(c.index);
     const Problem problem = soak::draw_soak_problem(c.seed, c.index).problem;
@@ -37,7 +39,7 @@ TEST(NlpSecondOpinion, SlsqpAnswersWhereIpoptFallsBack) {
     options.max_solve_time = 300.0;  // whatever the machine's load
     const SolveResult result = solve(problem, c.method, options);
     EXPECT_EQ(result.termination, Termination::success) << context << ": " << result.status;
-    EXPECT_EQ(result.nlp.solver, "nlopt") << context;
+    EXPECT_EQ(result.nlp.solver, "nlopt") << context << ": " << result.trajectory.duration() << " s, " << result.nlp.iterations << " iterations, start " << result.nlp.warm_start_duration;
     EXPECT_TRUE(result.check.passes(problem)) << context;
     EXPECT_LT(result.trajectory.duration(), result.nlp.warm_start_duration) << context;
   }

@@ -267,14 +267,31 @@ TEST(TrapezoidOpt, AnAnswerStuckAtTheRaisedStartIsRetriedFromTheNextCandidate) {
   EXPECT_GT(result.nlp.iterations, 43) << "both starts' iterations";
 }
 
+// Ipopt's backend with NlpRunOptions::steep_barrier_decrease and bound_multiplier_step_for_constraints off, as
+// trapezoid-opt ran before session 13: the problems below took the retries' paths that way, and no longer do with
+// them on (the first run answers them), so the retries are tested without them.
+class WithoutSteepBarrierBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions before = options;
+    before.steep_barrier_decrease = before.bound_multiplier_step_for_constraints = false;
+    return detail::ipopt_backend().solve(nlp, start, before);
+  }
+};
+
 TEST(TrapezoidOpt, AFallbackIsRetriedWithTheAdaptiveBarrierUpdate) {
   // problems/random/random-0053 (4 joints, 17 waypoints): from its warm start (the raised start, 2.4273 s; the spline
   // candidate's was 3.3256 s) the monotone barrier update converges to a local optimum of 4.1085 s, a fallback; the
   // second attempt with the adaptive update reaches 2.1743 s (docs/trapezoid-opt.md), and the statistics count both
-  // attempts.
+  // attempts (with the options of session 13 off; with them the first run reaches 2.1743 s itself, 23 iterations).
   const Problem problem =
       load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" / "random-0053.json").problem.with_defaults();
-  const SolveResult result = solve_ok(problem);
+  EXPECT_NEAR(solve_ok(problem).trajectory.duration(), 2.1742533118, 1e-8);
+  const WithoutSteepBarrierBackend before;
+  SolveOptions options;
+  options.nlp_backend = &before;
+  const SolveResult result = solve_ok(problem, options);
   EXPECT_EQ(result.termination, Termination::success) << result.status;
   EXPECT_NEAR(result.nlp.warm_start_duration, 2.4272671364, 1e-9);
   EXPECT_NEAR(result.trajectory.duration(), 2.1742533118, 1e-8);
@@ -286,10 +303,14 @@ TEST(TrapezoidOpt, ARunThatWanderedIsRetriedWithTheAdaptiveBarrierUpdate) {
   // problems/stress/short-next-to-long (3 joints, 41 waypoints): with SuiteSparse's factorization the monotone
   // update converges after 133 iterations to a local optimum of 95.910 s, shorter than the warm start, so no
   // fallback; a run that long is retried with the adaptive update, which reaches 93.568 s, what MUMPS' runs reach
-  // (docs/trapezoid-opt.md).
+  // (docs/trapezoid-opt.md), with the options of session 13 off; with them 200 iterations in all reach it.
   const Problem problem =
       load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "stress" / "short-next-to-long.json").problem.with_defaults();
-  const SolveResult result = solve_ok(problem);
+  EXPECT_NEAR(solve_ok(problem).trajectory.duration(), 93.568047297, 1e-7);
+  const WithoutSteepBarrierBackend before;
+  SolveOptions options;
+  options.nlp_backend = &before;
+  const SolveResult result = solve_ok(problem, options);
   EXPECT_EQ(result.termination, Termination::success) << result.status;
   EXPECT_NEAR(result.trajectory.duration(), 93.568047297, 1e-7);
   EXPECT_GT(result.nlp.iterations, 200) << "both attempts' iterations";
