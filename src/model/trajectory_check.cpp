@@ -221,6 +221,16 @@ int distance_candidates(const Trajectory& trajectory, int piece, const Eigen::Ve
   return count;
 }
 
+double position_scale_of(const Problem& problem) {
+  return std::max(1.0, problem.waypoints.size() > 0 ? problem.waypoints.cwiseAbs().maxCoeff() : 0.0);
+}
+
+// [rad] The waypoint deviation first_failure() accepts. A position of size S is held to an ulp of S (1.2e-7 rad at
+// 5.6e8 rad), and so is its distance from a waypoint.
+double allowed_deviation(const Problem& problem, const CheckTolerances& tolerances) {
+  return problem.tolerance + tolerances.deviation + 4.0 * std::numeric_limits<double>::epsilon() * position_scale_of(problem);
+}
+
 // Calls visit(piece, lower, upper) for each piece that overlaps [begin_time, end_time], with the overlap in the
 // piece's local time.
 template <typename Visit>
@@ -415,9 +425,7 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
   const std::vector<double>& times = trajectory.waypoint_times();
   const bool local_search = static_cast<int>(times.size()) == waypoints;
   // Within the deviation first_failure() allows by default, so that of several passes the first counts.
-  const double position_scale = std::max(1.0, problem.waypoints.size() > 0 ? problem.waypoints.cwiseAbs().maxCoeff() : 0.0);
-  const double passage_radius =
-      problem.tolerance + CheckTolerances{}.deviation + 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
+  const double passage_radius = allowed_deviation(problem, CheckTolerances{});
   double previous_passed = 0.0;
   for (int i = 1; i + 1 < waypoints; ++i) {
     const double begin_time = std::max(local_search ? times[i - 1] : 0.0, previous_passed);
@@ -434,7 +442,7 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
 }
 
 std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTolerances& tolerances) const {
-  const double position_scale = std::max(1.0, problem.waypoints.size() > 0 ? problem.waypoints.cwiseAbs().maxCoeff() : 0.0);
+  const double position_scale = position_scale_of(problem);
   const double velocity_scale = std::max(1.0, problem.limits.velocity.size() > 0 ? problem.limits.velocity.maxCoeff() : 0.0);
   // Horner's rule computes a polynomial of degree d to within gamma_2d ~ d eps times the sum of its terms'
   // magnitudes (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., 2002, eq. 5.3), and a jump or
@@ -474,9 +482,7 @@ std::string TrajectoryCheck::first_failure(const Problem& problem, const CheckTo
     return describe("start velocity error", start_velocity_error, allowed_velocity_error);
   if (!(end_velocity_error <= allowed_velocity_error))
     return describe("end velocity error", end_velocity_error, allowed_velocity_error);
-  // A position of size S is held to an ulp of S (1.2e-7 rad at 5.6e8 rad), and so is its distance from a waypoint.
-  const double deviation_rounding = 4.0 * std::numeric_limits<double>::epsilon() * position_scale;
-  if (!(max_deviation <= problem.tolerance + tolerances.deviation + deviation_rounding))
+  if (!(max_deviation <= allowed_deviation(problem, tolerances)))
     return describe("max_deviation", max_deviation, problem.tolerance);
   return {};
 }
