@@ -230,6 +230,32 @@ TEST(Soak, BlendOptRescaledFallbacksAreNoLongerThanUnscaledOnes) {
   }
 }
 
+// The soak's budget (SoakOptions::max_solve_time, --max-time) reaches every solve and the log's key: at 1e-9 s
+// blend-opt succeeds on none of the first block of seed 1 (with the option not passed on, 3 of its 12 in the
+// test and 5, all without a jerk limit, from toptraj_soak). Each chunk's log line also holds its CPU seconds.
+TEST(Soak, MaxSolveTimeReachesEverySolveAndTheLogKey) {
+  const testing::TemporaryDirectory directory;
+  SoakOptions options;
+  options.count = static_cast<std::int64_t>(all_problem_kinds().size());
+  options.chunk_size = static_cast<int>(options.count);
+  options.methods = {"blend-opt"};
+  options.max_solve_time = 1e-9;
+  options.log = directory.path() / "soak.jsonl";
+  const Tally tally = run_soak(options);
+  EXPECT_EQ(tally.violations(), 0);
+  std::int64_t successes = 0, fallbacks = 0;
+  for (const auto& [kind, counts] : tally.counts.at("blend-opt")) {
+    successes += counts.successes;
+    for (const auto& [status, count] : counts.fallbacks) fallbacks += count;
+  }
+  EXPECT_EQ(successes, 0);
+  EXPECT_GT(fallbacks, 0);
+  const nlohmann::json line = nlohmann::json::parse(testing::read_text(options.log));
+  EXPECT_EQ(line.at("key").at("max_solve_time").get<double>(), 1e-9);
+  EXPECT_GE(line.at("cpu_seconds").get<double>(), 0.0);
+  EXPECT_EQ(read_soak_logs({options.log}).violations(), 0);
+}
+
 // The seeded subset of the soak that the default suite runs (the full counts: docs/reliability.md): 10^4
 // problems (10^5 in the long run) for the closed-form methods, one block in 20 for blend-fixed (ten times
 // slower than the others) and one in 100 for each NLP method (Ipopt runs one at a time), so that it stays within

@@ -4,6 +4,7 @@
 //   toptraj_soak --shard 0/4 ...                                                  (chunks 0, 4, 8, ...)
 //   toptraj_soak --report a.jsonl b.jsonl                                         (merge logs, print Markdown)
 //   toptraj_soak --seed 1 --problem 1234 [--methods blend-opt]                    (one problem: file and results)
+//   toptraj_soak --max-time 300 ...                  (the NLP methods' wall-clock budget per solve, default 30 s)
 // Exit status: 0 no violation, 1 a violation, 2 bad arguments.
 
 #include <charconv>
@@ -39,10 +40,13 @@ int show_problem(const SoakOptions& options, std::int64_t index) {
   const toptraj::soak::SoakProblem drawn = toptraj::soak::draw_soak_problem(options.seed, index);
   std::cout << toptraj::problem_to_json(drawn.problem, "soak problem, kind " + std::string(toptraj::soak::kind_name(drawn.kind))) << "\n";
   toptraj::soak::Tally tally;
+  toptraj::SolveOptions solve_options;
+  solve_options.max_solve_time = options.max_solve_time;
   for (const std::string& method : toptraj::soak::soak_methods(options)) {
-    const toptraj::SolveResult result = toptraj::solve(drawn.problem, method);
-    std::cout << method << ": " << result.status << " (duration " << result.trajectory.duration() << " s)\n";
-    toptraj::soak::soak_one(drawn, index, method, tally);
+    const toptraj::SolveResult result = toptraj::solve(drawn.problem, method, solve_options);
+    std::cout << method << ": " << result.status << " (duration " << result.trajectory.duration() << " s, solve "
+              << 1e-3 * result.solve_time_ms << " s)\n";
+    toptraj::soak::soak_one(drawn, index, method, tally, solve_options);
   }
   std::cout << toptraj::soak::tally_markdown(tally);
   return tally.violations() == 0 ? 0 : 1;
@@ -73,6 +77,7 @@ int run(int argc, char** argv) {
     else if (flag == "--threads") options.threads = parse<int>(value, flag);
     else if (flag == "--chunk-size") options.chunk_size = parse<int>(value, flag);
     else if (flag == "--log") options.log = value;
+    else if (flag == "--max-time") options.max_solve_time = parse<double>(value, flag);
     else if (flag == "--problem") problem = parse<std::int64_t>(value, flag);
     else if (flag == "--shard") {
       const std::vector<std::string> parts = split(value, '/');
@@ -83,6 +88,7 @@ int run(int argc, char** argv) {
       throw std::invalid_argument("unknown flag " + flag);
     }
   }
+  if (!(options.max_solve_time > 0.0)) throw std::invalid_argument("--max-time: must be > 0 (seconds)");
   if (options.count < 1 || options.nlp_stride < 1 || options.threads < 1 || options.chunk_size < 1 || options.shard_count < 1 ||
       options.shard_index < 0 || options.shard_index >= options.shard_count)
     throw std::invalid_argument("--count, --nlp-stride, --threads, --chunk-size must be >= 1 and --shard K/N needs 0 <= K < N");

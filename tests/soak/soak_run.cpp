@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <time.h>
 
 #include "soak/sampled_check.hpp"
 #include "toptraj/solve.hpp"
@@ -15,6 +16,14 @@
 
 namespace toptraj::soak {
 namespace {
+
+/// [s] CPU time of the calling thread: a chunk's cost, whatever share of a core a loaded machine gives it
+/// (at nice 19 beside builds the soak got 2 % of one, so its wall clock says little about its work).
+double thread_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
 
 bool all_finite(const TrajectoryCheck& check, bool has_jerk) {
   const double figures[] = {check.max_velocity_ratio,  check.max_acceleration_ratio, check.max_position_jump,
@@ -39,7 +48,9 @@ std::string violation_of(const SolveResult& result, const Problem& problem) {
 }
 
 nlohmann::json chunk_key(const SoakOptions& options, const std::vector<std::string>& methods, const std::vector<int>& strides) {
-  return {{"seed", options.seed}, {"chunk_size", options.chunk_size}, {"methods", methods}, {"strides", strides}};
+  nlohmann::json key = {{"seed", options.seed}, {"chunk_size", options.chunk_size}, {"methods", methods}, {"strides", strides}};
+  if (options.max_solve_time != SolveOptions{}.max_solve_time) key["max_solve_time"] = options.max_solve_time;
+  return key;
 }
 
 /// The chunk tallies of a log whose key matches (others and torn last lines are ignored).
@@ -80,14 +91,15 @@ std::vector<std::string> soak_methods(const SoakOptions& options) {
   return methods;
 }
 
-void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally) {
+void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally,
+              const SolveOptions& solve_options) {
   const std::string kind(kind_name(drawn.kind));
   OutcomeCounts& counts = tally.counts[method][kind];
   ++counts.problems;
   auto notable = [&](const char* outcome, const std::string& status) { tally.note({method, kind, outcome, status, index}); };
   SolveResult result;
   try {
-    result = solve(drawn.problem, method);
+    result = solve(drawn.problem, method, solve_options);
   } catch (const std::exception& error) {
     ++counts.violations;
     return notable("violation", std::string("solve() threw: ") + error.what());
@@ -121,6 +133,8 @@ Tally run_soak(const SoakOptions& options) {
                       : options.nlp_stride > 1 && uses_nlp(method) ? options.nlp_stride : 1);
   }
   const nlohmann::json key = chunk_key(options, methods, strides);
+  SolveOptions solve_options;
+  solve_options.max_solve_time = options.max_solve_time;
 
   Tally total;
   std::map<std::int64_t, Tally> done = options.log.empty() ? std::map<std::int64_t, Tally>{} : read_log(options.log, key);
@@ -141,21 +155,24 @@ Tally run_soak(const SoakOptions& options) {
     for (std::size_t taken; (taken = next++) < todo.size();) {
       const std::int64_t chunk = todo[taken];
       Tally tally;
+      const double cpu_started = thread_cpu_seconds();
       const std::int64_t end = std::min(options.count, (chunk + 1) * options.chunk_size);
       for (std::int64_t index = chunk * options.chunk_size; index < end; ++index) {
         const SoakProblem drawn = draw_soak_problem(options.seed, index);
         for (std::size_t m = 0; m < methods.size(); ++m)
-          if (in_stride(index, strides[m])) soak_one(drawn, index, methods[m], tally);
+          if (in_stride(index, strides[m])) soak_one(drawn, index, methods[m], tally, solve_options);
       }
+      const double cpu_seconds = thread_cpu_seconds() - cpu_started;
       const std::lock_guard lock(merge);
       total.add(tally);
       if (log.is_open()) {
-        log << nlohmann::json{{"key", key}, {"chunk", chunk}, {"tally", to_json(tally)}}.dump() << "\n";
+        log << nlohmann::json{{"key", key}, {"chunk", chunk}, {"tally", to_json(tally)}, {"cpu_seconds", cpu_seconds}}.dump() << "\n";
         log.flush();
       }
       if (options.progress)
         std::cerr << "chunk " << chunk << " done (" << taken + 1 << "/" << todo.size() << ", "
-                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << " s), violations so far "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << " s; this chunk "
+                  << cpu_seconds << " CPU s), violations so far "
                   << total.violations() << "\n";
     }
   };

@@ -11,6 +11,7 @@
 
 #include "soak/soak_problems.hpp"
 #include "soak/soak_tally.hpp"
+#include "toptraj/solve.hpp"
 
 namespace toptraj::soak {
 
@@ -26,6 +27,10 @@ struct SoakOptions {
   int shard_index = 0, shard_count = 1;  ///< this run takes the chunks c with c % shard_count == shard_index
   std::filesystem::path log;      ///< JSON lines, one per finished chunk; chunks already in it are skipped
   bool progress = false;          ///< a line on stderr per finished chunk
+  /// [s] SolveOptions::max_solve_time of every solve (the NLP methods' wall-clock budget). A larger one than
+  /// solve()'s default keeps a loaded machine from turning slow solves into fallbacks; it is part of the log's
+  /// key only when it differs from the default, so that older logs still resume.
+  double max_solve_time = SolveOptions{}.max_solve_time;
 };
 
 /// Whether problem `index` is in the subset of a method run on one block of problems in `stride`: blocks of
@@ -38,8 +43,9 @@ bool uses_nlp(const std::string& method);
 /// The methods of `options` (all registered ones when empty).
 std::vector<std::string> soak_methods(const SoakOptions& options);
 
-/// One method on one problem, checked three ways, added to `tally`.
-void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally);
+/// One method on one problem (solved with `solve_options`), checked three ways, added to `tally`.
+void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally,
+              const SolveOptions& solve_options = {});
 
 /// Runs the soak; returns the tally of every chunk this run's shard holds (from the log and newly run).
 Tally run_soak(const SoakOptions& options);
