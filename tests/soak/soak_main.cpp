@@ -8,6 +8,7 @@
 // Exit status: 0 no violation, 1 a violation, 2 bad arguments.
 
 #include <charconv>
+#include <cmath>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -88,7 +89,8 @@ int run(int argc, char** argv) {
       throw std::invalid_argument("unknown flag " + flag);
     }
   }
-  if (!(options.max_solve_time > 0.0)) throw std::invalid_argument("--max-time: must be > 0 (seconds)");
+  if (!(options.max_solve_time > 0.0) || !std::isfinite(options.max_solve_time))
+    throw std::invalid_argument("--max-time: must be a finite number of seconds > 0");
   if (options.count < 1 || options.nlp_stride < 1 || options.threads < 1 || options.chunk_size < 1 || options.shard_count < 1 ||
       options.shard_index < 0 || options.shard_index >= options.shard_count)
     throw std::invalid_argument("--count, --nlp-stride, --threads, --chunk-size must be >= 1 and --shard K/N needs 0 <= K < N");
