@@ -337,14 +337,28 @@ class OptionRecordingBackend final : public NlpBackend {
   mutable std::vector<NlpRunOptions> runs_;
 };
 
+// The NLP's variables at the stop timing's waypoint velocities and durations (a start off the answer's active set).
+std::vector<double> stop_timing_start(const TrapezoidNlp& nlp, const Problem& problem) {
+  const Eigen::MatrixXd stop = stop_waypoint_velocities(problem);
+  return nlp.variables_from_timing(stop, time_waypoint_velocities(problem, stop));
+}
+
+// The options of every NLP run trapezoid-opt asks for on `problem`.
+std::vector<NlpRunOptions> run_options_asked_for(const Problem& problem) {
+  const OptionRecordingBackend recording;
+  SolveOptions solve_options;
+  solve_options.nlp_backend = &recording;
+  solve_ok(problem, solve_options);
+  return recording.runs();
+}
+
 // NlpRunOptions::fast_step_computation: Ipopt takes its search directions without the KKT system's residuals
 // (whose max-norms go through idamax_, blas_idamax.hpp), in the same iterations and to the same point; trapezoid-opt
 // asks for it on every run (docs/performance.md, "Session 11").
 TEST(TrapezoidOpt, SearchDirectionsWithoutKktResiduals) {
   const Problem walk = bench::arm_walk(10, 1);
   const TrapezoidNlp nlp(walk);
-  const Eigen::MatrixXd stop = stop_waypoint_velocities(walk);
-  const std::vector<double> start = nlp.variables_from_timing(stop, time_waypoint_velocities(walk, stop));
+  const std::vector<double> start = stop_timing_start(nlp, walk);
   NlpRunOptions options;
   options.warm_start = true;
   options.unpivoted_kkt_factorization = true;
@@ -361,11 +375,7 @@ TEST(TrapezoidOpt, SearchDirectionsWithoutKktResiduals) {
   EXPECT_NEAR(nlp.objective(runs[1].solution), nlp.objective(runs[0].solution), 1e-12 * nlp.objective(runs[0].solution));
   EXPECT_LT(max_norms[1], max_norms[0]) << "the residuals' max-norms were still taken";
 
-  const OptionRecordingBackend recording;
-  SolveOptions solve_options;
-  solve_options.nlp_backend = &recording;
-  solve_ok(walk, solve_options);
-  const std::vector<NlpRunOptions> asked = recording.runs();
+  const std::vector<NlpRunOptions> asked = run_options_asked_for(walk);
   ASSERT_FALSE(asked.empty());
   for (const NlpRunOptions& run : asked) EXPECT_TRUE(run.fast_step_computation);
 }
@@ -376,8 +386,7 @@ TEST(TrapezoidOpt, SearchDirectionsWithoutKktResiduals) {
 TEST(TrapezoidOpt, SteepBarrierDecreaseAndBoundMultiplierStepKeepTheAnswer) {
   const Problem walk = bench::arm_walk(10, 6);
   const TrapezoidNlp nlp(walk);
-  const Eigen::MatrixXd stop = stop_waypoint_velocities(walk);
-  const std::vector<double> start = nlp.variables_from_timing(stop, time_waypoint_velocities(walk, stop));
+  const std::vector<double> start = stop_timing_start(nlp, walk);
   NlpRunOptions options;
   options.warm_start = true;
   options.unpivoted_kkt_factorization = true;
@@ -391,11 +400,7 @@ TEST(TrapezoidOpt, SteepBarrierDecreaseAndBoundMultiplierStepKeepTheAnswer) {
   EXPECT_NEAR(nlp.objective(runs[1].solution), nlp.objective(runs[0].solution), 1e-9 * nlp.objective(runs[0].solution));
   EXPECT_NE(runs[1].solution, runs[0].solution) << "the options changed nothing";
 
-  const OptionRecordingBackend recording;
-  SolveOptions solve_options;
-  solve_options.nlp_backend = &recording;
-  solve_ok(walk, solve_options);
-  const std::vector<NlpRunOptions> asked = recording.runs();
+  const std::vector<NlpRunOptions> asked = run_options_asked_for(walk);
   ASSERT_FALSE(asked.empty());
   for (const NlpRunOptions& run : asked) EXPECT_TRUE(run.steep_barrier_decrease && run.bound_multiplier_step_for_constraints);
 }

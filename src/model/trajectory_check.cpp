@@ -123,25 +123,31 @@ double max_distance_from_line_segment(const Trajectory& trajectory, int piece, d
   return largest;
 }
 
-// An upper bound of max_distance_from_line_segment, from the two ends alone. The distance is 1-Lipschitz in the
-// position, so at any time it is at most the distance at one end plus the path length to that end; the mean of
-// the two ends' bounds is at most the mean of their distances plus half the path length, and the path length is
-// at most (upper - lower) times the largest speed, which per joint is at most the sum of k |c_k| upper^(k-1)
-// (0 <= lower <= tau <= upper). Enlarged by a relative 1e-12 for its own rounding.
-double distance_bound_from_ends(const Trajectory& trajectory, int piece, double lower, double upper,
-                                const LineSegment& line, Eigen::VectorXd& point) {
-  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
+// An upper bound [rad] of a piece's path length over its local times [lower, upper] (0 <= lower <= upper): (upper -
+// lower) times the largest speed, which per joint is at most the sum of k |c_k| upper^(k-1).
+double path_length_bound(const PieceCoefficients& coefficients, int joint_count, double lower, double upper) {
   double squared_speed = 0.0;
-  for (int j = 0; j < trajectory.joint_count(); ++j) {
+  for (int j = 0; j < joint_count; ++j) {
     double speed = 0.0, power = 1.0;
     for (int k = 1; k < kCoefficientCount; ++k, power *= upper) speed += k * std::abs(coefficients(j, k)) * power;
     squared_speed += speed * speed;
   }
+  return (upper - lower) * std::sqrt(squared_speed);
+}
+
+// An upper bound of max_distance_from_line_segment, from the two ends alone. The distance is 1-Lipschitz in the
+// position, so at any time it is at most the distance at one end plus the path length to that end; the mean of
+// the two ends' bounds is at most the mean of their distances plus half the path length (path_length_bound).
+// Enlarged by a relative 1e-12 for its own rounding.
+double distance_bound_from_ends(const Trajectory& trajectory, int piece, double lower, double upper,
+                                const LineSegment& line, Eigen::VectorXd& point) {
+  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
+  const double path = path_length_bound(coefficients, trajectory.joint_count(), lower, upper);
   evaluate_piece(coefficients, lower, point);
   const double at_lower = distance_to_line_segment(point, line);
   evaluate_piece(coefficients, upper, point);
   const double at_upper = distance_to_line_segment(point, line);
-  return 0.5 * (at_lower + at_upper + (upper - lower) * std::sqrt(squared_speed)) * (1.0 + 1e-12);
+  return 0.5 * (at_lower + at_upper + path) * (1.0 + 1e-12);
 }
 
 // The bound of TrajectoryCheck::max_path_deviation: the trajectory is cut at its breakpoints and at the waypoint
@@ -255,18 +261,10 @@ constexpr double kLowerBoundRounding = 1e-10;
 // A lower bound [rad] of the distance from `point` over a piece's local times [lower, upper] (0 <= lower <= upper),
 // below every distance norm_of_difference_at() computes there: the distance is 1-Lipschitz in the position, so at
 // any time it is at least the distance at either end less the path length to that end; the mean of the two is at
-// least the mean of the ends' distances less half the path length, and the path length is at most (upper - lower)
-// times the largest speed, per joint at most the sum of k |c_k| upper^(k-1). Less a rounding allowance; NaN when
-// the piece or the point is not finite (so that nothing is skipped on its account).
+// least the mean of the ends' distances less half the path length (path_length_bound). Less a rounding allowance;
+// NaN when the piece or the point is not finite (so that nothing is skipped on its account).
 double distance_lower_bound(const Trajectory& trajectory, int piece, double lower, double upper, const Eigen::VectorXd& point) {
-  const PieceCoefficients& coefficients = trajectory.piece_coefficients(piece);
-  double squared_speed = 0.0;
-  for (int j = 0; j < trajectory.joint_count(); ++j) {
-    double speed = 0.0, power = 1.0;
-    for (int k = 1; k < kCoefficientCount; ++k, power *= upper) speed += k * std::abs(coefficients(j, k)) * power;
-    squared_speed += speed * speed;
-  }
-  const double path = (upper - lower) * std::sqrt(squared_speed);
+  const double path = path_length_bound(trajectory.piece_coefficients(piece), trajectory.joint_count(), lower, upper);
   const double at_lower = norm_of_difference_at(trajectory, piece, lower, point);
   const double at_upper = norm_of_difference_at(trajectory, piece, upper, point);
   const double size = 1.0 + point.cwiseAbs().maxCoeff() + at_lower + at_upper + path;
