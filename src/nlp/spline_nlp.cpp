@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "toptraj/polynomial_segments.hpp"
 
@@ -141,32 +140,38 @@ void SplineNlp::add_rows() {
 }
 
 void SplineNlp::index_derivatives() {
-  std::unordered_map<long long, int> jacobian, hessian;
-  const long long n = variable_count_;
-  auto jacobian_entry = [&](int row, int column) {
-    const auto [found, added] = jacobian.try_emplace(row * n + column, static_cast<int>(jacobian_rows_.size()));
-    if (added) {
-      jacobian_rows_.push_back(row);
-      jacobian_columns_.push_back(column);
-    }
-    return found->second;
-  };
+  // Entries numbered in the order in which they first occur, as a hash map of (row, column) gave them (so Ipopt sees
+  // the same structure, and sums the same terms in the same order). A row's Jacobian entries are searched among that
+  // row's, which its monomials add together; a Hessian entry among those of its row (the larger index), found through
+  // a list per row (its last entry, then each entry's previous one in that row): a few entries each, so a search
+  // costs less than hashing (the hash map was 2-4 % of a 10-waypoint solve's instructions, docs/performance.md).
+  std::vector<int> last_in_row(static_cast<std::size_t>(variable_count_), -1), previous_in_row;
   auto hessian_entry = [&](int first, int second) {
     const int row = std::max(first, second), column = std::min(first, second);
-    const auto [found, added] = hessian.try_emplace(row * n + column, static_cast<int>(hessian_rows_.size()));
-    if (added) {
-      hessian_rows_.push_back(row);
-      hessian_columns_.push_back(column);
-    }
-    return found->second;
+    for (int e = last_in_row[row]; e >= 0; e = previous_in_row[e])
+      if (hessian_columns_[e] == column) return e;
+    const int added = static_cast<int>(hessian_rows_.size());
+    hessian_rows_.push_back(row);
+    hessian_columns_.push_back(column);
+    previous_in_row.push_back(last_in_row[row]);
+    last_in_row[row] = added;
+    return added;
   };
   for (int r = 0; r < static_cast<int>(rows_.size()); ++r) {
+    const int row_begin = static_cast<int>(jacobian_rows_.size());
+    auto jacobian_entry = [&](int column) {
+      for (int e = row_begin; e < static_cast<int>(jacobian_columns_.size()); ++e)
+        if (jacobian_columns_[e] == column) return e;
+      jacobian_rows_.push_back(r);
+      jacobian_columns_.push_back(column);
+      return static_cast<int>(jacobian_columns_.size()) - 1;
+    };
     for (int m = rows_[r].first; m < rows_[r].end; ++m) {
       Monomial& term = monomials_[m];
       if (term.a == term.b && term.power != 1) throw std::logic_error("SplineNlp: a cube is not a supported term");
-      term.jacobian_a = jacobian_entry(r, term.a);
+      term.jacobian_a = jacobian_entry(term.a);
       if (term.power >= 1) {
-        term.jacobian_b = jacobian_entry(r, term.b);
+        term.jacobian_b = jacobian_entry(term.b);
         term.hessian_ab = hessian_entry(term.a, term.b);
       }
       if (term.power == 2) term.hessian_bb = hessian_entry(term.b, term.b);
