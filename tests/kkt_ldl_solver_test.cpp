@@ -445,6 +445,38 @@ TEST(KktLdlSolver, ASystemOfTheLastPatternReusesItsOrderingAndGivesAFreshThreads
   }).join();
 }
 
+TEST(KktLdlSolver, TwoAlternatingPatternsKeepTheirOrderingsAndGiveAFreshThreadsFactorsBitForBit) {
+  // spline-opt's two runs alternate between two KKT patterns in a process that solves repeatedly: each pattern is
+  // ordered once (a single kept system was evicted by the other run's every time), and its solutions are those of a
+  // thread that never saw either system.
+  std::mt19937_64 rng(12);
+  const int variables = 30, constraints = 12;
+  const Triplets first = random_kkt(rng, variables, constraints, true, false, 4.0);
+  const Triplets second = random_kkt(rng, variables + 3, constraints + 1, true, false, 4.0);
+  const auto rhs_of = [](const Triplets& matrix) { return Eigen::VectorXd::LinSpaced(matrix.n, -1.0, 2.0); };
+  const auto solution_of = [&](const Triplets& matrix, int hinted_rows) -> std::optional<Eigen::VectorXd> {
+    const KktConstraintRowsHint hint(hinted_rows);
+    Ma27Session session;
+    if (session.analyse(matrix) != 0 || session.factorize(matrix) != 0) return std::nullopt;
+    return session.solve(rhs_of(matrix));
+  };
+  std::optional<Eigen::VectorXd> fresh_first, fresh_second;
+  std::thread([&] { fresh_first = solution_of(first, constraints); }).join();
+  std::thread([&] { fresh_second = solution_of(second, constraints + 1); }).join();
+  ASSERT_TRUE(fresh_first.has_value() && fresh_second.has_value());
+  std::thread([&] {
+    const long long before = kkt_ldl_orderings();
+    for (int round = 0; round < 3; ++round) {
+      const std::optional<Eigen::VectorXd> a = solution_of(first, constraints);
+      const std::optional<Eigen::VectorXd> b = solution_of(second, constraints + 1);
+      ASSERT_TRUE(a.has_value() && b.has_value());
+      for (int i = 0; i < first.n; ++i) ASSERT_EQ((*a)[i], (*fresh_first)[i]) << "round " << round << ", row " << i;
+      for (int i = 0; i < second.n; ++i) ASSERT_EQ((*b)[i], (*fresh_second)[i]) << "round " << round << ", row " << i;
+    }
+    EXPECT_EQ(kkt_ldl_orderings(), before + 2) << "an alternating pattern was ordered again";
+  }).join();
+}
+
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {
   std::mt19937_64 rng(11);
   const Triplets matrix = random_kkt(rng, 12, 5, true, false, 4.0);

@@ -12,6 +12,7 @@ extern "C" {
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -391,15 +392,19 @@ const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns,
   return remembered(std::move(analysis));
 }
 
-// The last system analysed on this thread, kept beyond its solve: a process that solves many problems of one shape
-// (trapezoid-opt's, blend-opt's, spline-opt's NLPs of the same joints and waypoints have the same KKT pattern)
+// The last few systems analysed on this thread, kept beyond their solve: a process that solves many problems of one
+// shape (trapezoid-opt's, blend-opt's, spline-opt's NLPs of the same joints and waypoints have the same KKT pattern)
 // orders and analyses that pattern once instead of once per solve. AMD's ordering and the analysis with only the
 // constraint rows delayed depend on nothing but the pattern and the constraint-row hint, so the kept ones are those
-// that would be recomputed, and the factors are the same bit for bit. Kept for systems of at most
-// kReusedSystemEntries given entries, so that at most about 7 MB stay in memory: a 1,000-waypoint, 7-joint
+// that would be recomputed, and the factors are the same bit for bit. Up to kReusedSystems of them, because one solve
+// may alternate between systems: spline-opt's two runs (conservative, exact) have two patterns, so with one kept
+// system each run evicted the other's and neither was ever reused (AMD and the analyses 6-11 % of a repeated
+// 10-waypoint solve's instructions, docs/performance.md, "Session 14"). Kept for systems of at most
+// kReusedSystemEntries given entries together, so that at most about 7 MB stay in memory: a 1,000-waypoint, 7-joint
 // trapezoid-opt system has 120,809 entries (3.6 MB kept with its analysis), a 10,000-waypoint one 1,209,809 (35 MB:
 // not kept). The pattern itself is kept to compare with, entry by entry.
 constexpr int kReusedSystemEntries = 1 << 18;
+constexpr std::size_t kReusedSystems = 4;
 std::atomic<long long> orderings_computed{0};
 struct ReusedSystem {
   int n = 0, nz = 0, constraint_rows = 0;
@@ -407,14 +412,36 @@ struct ReusedSystem {
   std::vector<int> fill_reducing_order;
   Analysis analysis;  // with the rows zero_diagonal_rows() delays without values
 };
-thread_local ReusedSystem reused_system;
+thread_local std::vector<ReusedSystem> reused_systems;  // the most recently used last
 
-bool is_reused_system(int n, int nz, const int* rows, const int* columns) {
-  const ReusedSystem& kept = reused_system;
+bool is_same_system(const ReusedSystem& kept, int n, int nz, const int* rows, const int* columns) {
   return kept.n == n && kept.nz == nz && kept.constraint_rows == constraint_rows_hint && nz > 0 &&
          kept.rows.size() == static_cast<std::size_t>(nz) && kept.columns.size() == static_cast<std::size_t>(nz) &&
          kept.fill_reducing_order.size() == static_cast<std::size_t>(n) && std::equal(rows, rows + nz, kept.rows.begin()) &&
          std::equal(columns, columns + nz, kept.columns.begin());
+}
+
+// The kept system with this pattern under the current hint, moved to the back as the most recently used; or null.
+const ReusedSystem* reused_system_for(int n, int nz, const int* rows, const int* columns) {
+  for (auto kept = reused_systems.rbegin(); kept != reused_systems.rend(); ++kept)
+    if (is_same_system(*kept, n, nz, rows, columns)) {
+      const auto found = std::prev(kept.base());
+      std::rotate(found, found + 1, reused_systems.end());
+      return &reused_systems.back();
+    }
+  return nullptr;
+}
+
+// Keeps `system` (at most kReusedSystemEntries entries), evicting the least recently used ones to make room.
+void keep_reused_system(ReusedSystem system) {
+  std::int64_t entries = system.nz;
+  for (const ReusedSystem& kept : reused_systems) entries += kept.nz;
+  std::size_t evicted = 0;
+  while (evicted < reused_systems.size() &&
+         (reused_systems.size() - evicted >= kReusedSystems || entries > kReusedSystemEntries))
+    entries -= reused_systems[evicted++].nz;
+  reused_systems.erase(reused_systems.begin(), reused_systems.begin() + static_cast<std::ptrdiff_t>(evicted));
+  reused_systems.push_back(std::move(system));
 }
 
 // A new number for a system being analysed (never 0).
@@ -461,12 +488,11 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
   }
   const KeepLayout kept{keep, n};
   try {
-    const bool reused = is_reused_system(n, nz, rows, columns);
-    if (reused) {
-      std::copy(reused_system.fill_reducing_order.begin(), reused_system.fill_reducing_order.end(),
-                kept.fill_reducing_order());
+    const ReusedSystem* reused = reused_system_for(n, nz, rows, columns);
+    ReusedSystem fresh;
+    if (reused != nullptr) {
+      std::copy(reused->fill_reducing_order.begin(), reused->fill_reducing_order.end(), kept.fill_reducing_order());
     } else {
-      reused_system = ReusedSystem{};  // freed before this system's analysis is made
       const SymmetricPattern pattern = symmetric_pattern(n, nz, rows, columns);
       double amd_info[AMD_INFO];
       const int ordered = amd_order(n, pattern.columns.data(), pattern.rows.data(), kept.fill_reducing_order(),
@@ -476,27 +502,27 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
         info[0] = kRealSpaceTooSmall;
         return;
       }
-      reused_system.fill_reducing_order.assign(kept.fill_reducing_order(), kept.fill_reducing_order() + n);
+      fresh.fill_reducing_order.assign(kept.fill_reducing_order(), kept.fill_reducing_order() + n);
       std::vector<char> delayed;
       zero_diagonal_rows(n, nz, rows, columns, nullptr, nullptr, delayed);
-      reused_system.analysis = analysis_of_delayed(n, nz, rows, columns, kept.fill_reducing_order(), delayed, pattern);
+      fresh.analysis = analysis_of_delayed(n, nz, rows, columns, kept.fill_reducing_order(), delayed, pattern);
     }
     kept.set_system(next_system_number());
     remember_diagonal_entries(kept.system(), n, nz, rows, columns);
     // A system too large to keep gives its analysis away instead of a copy.
-    Analysis numbered = reused || nz <= kReusedSystemEntries ? reused_system.analysis : std::move(reused_system.analysis);
+    Analysis numbered;
+    if (reused != nullptr) numbered = reused->analysis;
+    else if (nz <= kReusedSystemEntries) numbered = fresh.analysis;
+    else numbered = std::move(fresh.analysis);
     numbered.system = kept.system();
     const Analysis& analysis = remembered(std::move(numbered));
-    if (!reused) {
-      if (nz <= kReusedSystemEntries) {
-        reused_system.n = n;
-        reused_system.nz = nz;
-        reused_system.constraint_rows = constraint_rows_hint;
-        reused_system.rows.assign(rows, rows + nz);
-        reused_system.columns.assign(columns, columns + nz);
-      } else {
-        reused_system = ReusedSystem{};
-      }
+    if (reused == nullptr && nz <= kReusedSystemEntries) {
+      fresh.n = n;
+      fresh.nz = nz;
+      fresh.constraint_rows = constraint_rows_hint;
+      fresh.rows.assign(rows, rows + nz);
+      fresh.columns.assign(columns, columns + nz);
+      keep_reused_system(std::move(fresh));
     }
     const FactorLayout layout{n, nz, analysis.factor_nonzeros};
     if (layout.integer_size() > INT_MAX || layout.real_size() > INT_MAX) {
