@@ -672,5 +672,33 @@ TEST(SplineOptNearRepeated, CoveredWaypointsCostNothing) {
   }
 }
 
+TEST(SplineOpt, ItsChecksAreTheExactChecksOfItsTrajectories) {
+  // The warm starts and the re-solved answers are checked without the path deviation until they pass, then with it
+  // (model/trajectory_check_criteria.hpp): the check solve() returns must be check_trajectory()'s, field by field,
+  // for an answer (ok) and for a warm start (fallback: no iteration allowed), with and without a jerk limit.
+  for (const bool jerk : {false, true}) {
+    const Problem problem = jerk ? with_jerk(bench::arm_walk(10, 1), 7500.0) : bench::arm_walk(10, 1);
+    for (const int max_iterations : {3000, 0}) {
+      SolveOptions options;
+      options.max_iterations = max_iterations;
+      const SolveResult result = solve(problem, "spline-opt", options);
+      ASSERT_TRUE(result.is_usable()) << result.status;
+      EXPECT_EQ(result.termination, max_iterations == 0 ? Termination::fallback : Termination::success) << result.status;
+      const TrajectoryCheck check = check_trajectory(result.trajectory, problem);
+      EXPECT_GT(check.max_path_deviation, 0.0);
+      EXPECT_EQ(result.check.max_path_deviation, check.max_path_deviation) << "jerk " << jerk;
+      EXPECT_EQ(result.check.max_velocity_ratio, check.max_velocity_ratio);
+      EXPECT_EQ(result.check.max_acceleration_ratio, check.max_acceleration_ratio);
+      EXPECT_EQ(result.check.max_deviation, check.max_deviation);
+      EXPECT_EQ(result.check.waypoint_deviations, check.waypoint_deviations);
+      EXPECT_EQ(result.check.max_acceleration_jump, check.max_acceleration_jump);
+      EXPECT_EQ(result.check.end_position_error, check.end_position_error);
+      if (jerk) {
+        EXPECT_EQ(result.check.max_jerk_ratio, check.max_jerk_ratio);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

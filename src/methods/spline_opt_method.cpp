@@ -16,6 +16,7 @@
 #include "methods/method_registry.hpp"
 #include "methods/nlp_method.hpp"
 #include "methods/waypoints_within_tolerance.hpp"
+#include "model/trajectory_check_criteria.hpp"
 #include "nlp/spline_nlp.hpp"
 #include "toptraj/trajectory_check.hpp"
 
@@ -91,12 +92,14 @@ std::optional<WarmSpline> scaled_into_limits(const Problem& problem, const KnotL
       return std::nullopt;
     }
     Trajectory trajectory = knot_spline_trajectory(*spline, layout);
-    const TrajectoryCheck check = check_trajectory(trajectory, problem);
+    // The path deviation (no criterion, half the check) only once it passes: check_trajectory()'s values.
+    TrajectoryCheck check = check_trajectory_criteria(trajectory, problem);
     if (const std::string failure = check.first_failure(problem); !failure.empty()) {
       why = failure;
     } else {
+      check.max_path_deviation = max_path_deviation(trajectory, problem);
       const double duration = trajectory.duration();
-      return WarmSpline{*spline, CheckedTrajectory{std::move(trajectory), duration, check}};
+      return WarmSpline{*spline, CheckedTrajectory{std::move(trajectory), duration, std::move(check)}};
     }
     double factor = std::max(check.max_velocity_ratio, std::sqrt(check.max_acceleration_ratio));
     if (problem.limits.has_jerk()) factor = std::max(factor, std::cbrt(check.max_jerk_ratio));

@@ -1,5 +1,7 @@
 #include "toptraj/trajectory_check.hpp"
 
+#include "model/trajectory_check_criteria.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -150,6 +152,8 @@ double distance_bound_from_ends(const Trajectory& trajectory, int piece, double 
   return 0.5 * (at_lower + at_upper + path) * (1.0 + 1e-12);
 }
 
+}  // namespace
+
 // The bound of TrajectoryCheck::max_path_deviation: the trajectory is cut at its breakpoints and at the waypoint
 // times; each part is measured against the polyline segment timed there and its two neighbours (against every
 // segment when the waypoint times are not set), and the nearest of them counts. The segment timed there is
@@ -193,6 +197,8 @@ double max_path_deviation(const Trajectory& trajectory, const Problem& problem) 
   }
   return largest;
 }
+
+namespace {
 
 std::string joint_label(const char* ratio, int joint) {
   return joint < 0 ? std::string(ratio) : std::string(ratio) + " (joint " + std::to_string(joint) + ")";
@@ -342,6 +348,13 @@ double earliest_time_within(const Trajectory& trajectory, const Eigen::VectorXd&
 }  // namespace
 
 TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& problem) {
+  TrajectoryCheck check = check_trajectory_criteria(trajectory, problem);
+  if (trajectory.piece_count() > 0 && trajectory.joint_count() == problem.joint_count())
+    check.max_path_deviation = max_path_deviation(trajectory, problem);
+  return check;
+}
+
+TrajectoryCheck check_trajectory_criteria(const Trajectory& trajectory, const Problem& problem) {
   TrajectoryCheck check;
   const int joints = trajectory.joint_count();
   const int waypoints = problem.waypoint_count();
@@ -435,7 +448,6 @@ TrajectoryCheck check_trajectory(const Trajectory& trajectory, const Problem& pr
     if (std::isfinite(deviation))
       previous_passed = earliest_time_within(trajectory, point, std::max(deviation, passage_radius), begin_time, end_time);
   }
-  check.max_path_deviation = max_path_deviation(trajectory, problem);
   return check;
 }
 
