@@ -11,7 +11,8 @@
 // each row's pattern kept from the analysis instead of traced again on every factorization. Like MA27 it keeps its analysis in IKEEP and its factor in the caller's arrays A and IW, so any
 // number of systems may be factorized at once; its only state of its own is a per-thread cache of the last few
 // analyses (an ordering and symbolic factorization for one system and one set of delayed rows, below), and the
-// last system's pattern, ordering and analysis, kept beyond its solve for the next system of that pattern.
+// last few systems' patterns, orderings and analyses, kept beyond their solves for the next system of one of those
+// patterns.
 //
 // LDL does not pivot; the ordering is AMD's. A row with a zero diagonal (Ipopt's constraint rows, see
 // KktConstraintRowsHint, and variables that enter linearly without bounds) that AMD would eliminate before all
@@ -48,7 +49,7 @@ void solve(int* n, double* a, int* a_size, int* iw, int* iw_size, double* work, 
 }  // namespace kkt_ldl_ma27
 
 /// While one exists on a thread, systems analysed on that thread take their last `constraint_count` rows for
-/// constraint rows (and when it ends, the thread's cached analyses are freed, but for the last system's, kept for a
+/// constraint rows (and when it ends, the thread's cached analyses are freed, but for the last few systems', kept for a
 /// system of the same pattern if it is small enough, kkt_ldl_solver.cpp): Ipopt's augmented systems order their rows as variables, slacks, equality and inequality
 /// constraints, in the original problem and in the restoration phase. Without one, the ordering is AMD's
 /// alone, which may meet a zero pivot and then relies on Ipopt's regularization.
