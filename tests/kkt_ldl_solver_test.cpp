@@ -477,6 +477,59 @@ TEST(KktLdlSolver, TwoAlternatingPatternsKeepTheirOrderingsAndGiveAFreshThreadsF
   }).join();
 }
 
+TEST(KktLdlSolver, ASecondSolveOfAPatternReusesTheAnalysesOfItsDelayedRowsBitForBit) {
+  // A solve (a hint and a session) factorizes a matrix whose zero diagonals delay rows beyond the constraint rows and
+  // its regularized twin, alternately; a second solve of the same pattern on the same thread needs the same analyses
+  // again and copies them from the kept system instead of computing them (spline-opt's repeated solves), with the
+  // solutions of threads that never saw the pattern.
+  const int variables = 20, constraints = 8;
+  const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(variables + constraints, -1.0, 2.0);
+  const auto solution_of = [&](const Triplets& matrix) -> std::optional<Eigen::VectorXd> {
+    const KktConstraintRowsHint hint(constraints);
+    Ma27Session session;
+    if (session.analyse(matrix) != 0 || session.factorize(matrix) != 0) return std::nullopt;
+    return session.solve(rhs);
+  };
+  const auto fresh_solution_of = [&](const Triplets& matrix) {
+    std::optional<Eigen::VectorXd> solution;
+    std::thread([&] { solution = solution_of(matrix); }).join();
+    return solution;
+  };
+  std::mt19937_64 rng(7);
+  Triplets plain, filled;
+  std::optional<Eigen::VectorXd> plain_solution, filled_solution;
+  for (int draw = 0; draw < 200 && !(plain_solution && filled_solution); ++draw) {
+    plain = random_kkt(rng, variables, constraints, false, false, 4.0);
+    filled = regularized(plain, variables, 1e-4);
+    bool zero_diagonal = false;
+    for (int i = 0; i < variables; ++i) zero_diagonal = zero_diagonal || plain.dense()(i, i) == 0.0;
+    if (!zero_diagonal) continue;
+    plain_solution = fresh_solution_of(plain);
+    filled_solution = fresh_solution_of(filled);
+  }
+  ASSERT_TRUE(plain_solution && filled_solution);
+  std::thread([&] {
+    std::vector<long long> analyses;
+    for (int solve = 0; solve < 2; ++solve) {
+      const long long before = kkt_ldl_analyses();
+      const KktConstraintRowsHint hint(constraints);
+      Ma27Session session;
+      ASSERT_EQ(session.analyse(plain), 0);
+      for (int round = 0; round < 4; ++round) {
+        const bool with_delta = round % 2 == 1;
+        ASSERT_EQ(session.factorize(with_delta ? filled : plain), 0) << "solve " << solve << ", round " << round;
+        const Eigen::VectorXd solution = session.solve(rhs);
+        for (int i = 0; i < plain.n; ++i)
+          ASSERT_EQ(solution[i], (with_delta ? *filled_solution : *plain_solution)[i])
+              << "solve " << solve << ", round " << round << ", row " << i;
+      }
+      analyses.push_back(kkt_ldl_analyses() - before);
+    }
+    EXPECT_GE(analyses[0], 1) << "the zero diagonals delay rows: an analysis of its own";
+    EXPECT_EQ(analyses[1], 0) << "the second solve computed analyses again";
+  }).join();
+}
+
 TEST(KktLdlSolver, TooLittleSpaceIsReportedWithTheSizeNeeded) {
   std::mt19937_64 rng(11);
   const Triplets matrix = random_kkt(rng, 12, 5, true, false, 4.0);

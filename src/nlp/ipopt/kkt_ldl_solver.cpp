@@ -288,7 +288,10 @@ struct Analysis {
 
 // The analysis of the ordering `order`: the permuted pattern, the elimination tree and L's column counts
 // (SuiteSparse's ldl_symbolic), L's row indices and row patterns.
+std::atomic<long long> analyses_computed{0};
+
 Analysis analysis_of(int n, int nz, const int* rows, const int* columns, const int* order) {
+  analyses_computed.fetch_add(1, std::memory_order_relaxed);
   const auto size = static_cast<std::size_t>(n);
   std::vector<int> inverse_order(size), counts(size), matrix_columns(size + 1), matrix_rows(static_cast<std::size_t>(nz)),
       entry_slots(static_cast<std::size_t>(nz));
@@ -376,22 +379,6 @@ Analysis analysis_of_delayed(int n, int nz, const int* rows, const int* columns,
   return analysis;
 }
 
-// The analysis of the system numbered `system` (0: none, never found in the cache) with `delayed` rows: cached,
-// or computed (and cached); `pattern` is symmetric_pattern()'s, if the caller has it.
-const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns, const int* fill_reducing_order,
-                             int system, const std::vector<char>& delayed, const SymmetricPattern* pattern = nullptr) {
-  if (system != 0)
-    for (auto analysis = recent_analyses.begin(); analysis != recent_analyses.end(); ++analysis)
-      if (analysis->system == system && analysis->delayed == delayed) {
-        std::rotate(analysis, analysis + 1, recent_analyses.end());  // the most recent last
-        return recent_analyses.back();
-      }
-  Analysis analysis = analysis_of_delayed(n, nz, rows, columns, fill_reducing_order, delayed,
-                                          pattern != nullptr ? *pattern : symmetric_pattern(n, nz, rows, columns));
-  analysis.system = system;
-  return remembered(std::move(analysis));
-}
-
 // The last few systems analysed on this thread, kept beyond their solve: a process that solves many problems of one
 // shape (trapezoid-opt's, blend-opt's, spline-opt's NLPs of the same joints and waypoints have the same KKT pattern)
 // orders and analyses that pattern once instead of once per solve. AMD's ordering and the analysis with only the
@@ -411,7 +398,15 @@ struct ReusedSystem {
   std::vector<int> rows, columns;  // the entries as given (from 1)
   std::vector<int> fill_reducing_order;
   Analysis analysis;  // with the rows zero_diagonal_rows() delays without values
+  int number = 0;     // the number its last analysis gave the system (KeepLayout::system())
+  // Analyses for other sets of delayed rows that its factorizations needed (analysis_for()), at most
+  // kReusedDelayedAnalyses: Ipopt's regularization makes a solve alternate between a few sets (spline-opt's extra
+  // knots' positions), and a repeated solve needs the same ones again.
+  std::vector<Analysis> delayed_analyses;
+  // The given entries it counts against kReusedSystemEntries: its pattern once per analysis it keeps.
+  std::int64_t weight() const { return static_cast<std::int64_t>(nz) * (1 + static_cast<std::int64_t>(delayed_analyses.size())); }
 };
+constexpr std::size_t kReusedDelayedAnalyses = 4;
 thread_local std::vector<ReusedSystem> reused_systems;  // the most recently used last
 
 bool is_same_system(const ReusedSystem& kept, int n, int nz, const int* rows, const int* columns) {
@@ -434,14 +429,57 @@ const ReusedSystem* reused_system_for(int n, int nz, const int* rows, const int*
 
 // Keeps `system` (at most kReusedSystemEntries entries), evicting the least recently used ones to make room.
 void keep_reused_system(ReusedSystem system) {
-  std::int64_t entries = system.nz;
-  for (const ReusedSystem& kept : reused_systems) entries += kept.nz;
+  std::int64_t entries = system.weight();
+  for (const ReusedSystem& kept : reused_systems) entries += kept.weight();
   std::size_t evicted = 0;
   while (evicted < reused_systems.size() &&
          (reused_systems.size() - evicted >= kReusedSystems || entries > kReusedSystemEntries))
-    entries -= reused_systems[evicted++].nz;
+    entries -= reused_systems[evicted++].weight();
   reused_systems.erase(reused_systems.begin(), reused_systems.begin() + static_cast<std::ptrdiff_t>(evicted));
   reused_systems.push_back(std::move(system));
+}
+
+// The kept system whose last analysis gave it the number `system`, or null.
+ReusedSystem* reused_system_numbered(int system) {
+  if (system == 0) return nullptr;
+  for (ReusedSystem& kept : reused_systems)
+    if (kept.number == system) return &kept;
+  return nullptr;
+}
+
+// Keeps a copy of `analysis` with the kept system numbered `system`, if there is one and the entries allow it.
+void keep_delayed_analysis(int system, const Analysis& analysis) {
+  ReusedSystem* kept = reused_system_numbered(system);
+  if (kept == nullptr || kept->delayed_analyses.size() >= kReusedDelayedAnalyses) return;
+  std::int64_t entries = kept->nz;
+  for (const ReusedSystem& other : reused_systems) entries += other.weight();
+  if (entries > kReusedSystemEntries) return;
+  kept->delayed_analyses.push_back(analysis);
+}
+
+// The analysis of the system numbered `system` (0: none, never found in the cache) with `delayed` rows: cached,
+// or computed (and cached); `pattern` is symmetric_pattern()'s, if the caller has it.
+const Analysis& analysis_for(int n, int nz, const int* rows, const int* columns, const int* fill_reducing_order,
+                             int system, const std::vector<char>& delayed, const SymmetricPattern* pattern = nullptr) {
+  if (system != 0)
+    for (auto analysis = recent_analyses.begin(); analysis != recent_analyses.end(); ++analysis)
+      if (analysis->system == system && analysis->delayed == delayed) {
+        std::rotate(analysis, analysis + 1, recent_analyses.end());  // the most recent last
+        return recent_analyses.back();
+      }
+  // One that a kept system of the same pattern needed before (the same pattern, hint, ordering and rows): a copy.
+  if (const ReusedSystem* kept = reused_system_numbered(system); kept != nullptr)
+    for (const Analysis& analysis : kept->delayed_analyses)
+      if (analysis.delayed == delayed) {
+        Analysis copy = analysis;
+        copy.system = system;
+        return remembered(std::move(copy));
+      }
+  Analysis analysis = analysis_of_delayed(n, nz, rows, columns, fill_reducing_order, delayed,
+                                          pattern != nullptr ? *pattern : symmetric_pattern(n, nz, rows, columns));
+  analysis.system = system;
+  keep_delayed_analysis(system, analysis);
+  return remembered(std::move(analysis));
 }
 
 // A new number for a system being analysed (never 0).
@@ -508,6 +546,8 @@ void analyse(int* n_in, int* nz_in, const int* rows, const int* columns, int*, i
       fresh.analysis = analysis_of_delayed(n, nz, rows, columns, kept.fill_reducing_order(), delayed, pattern);
     }
     kept.set_system(next_system_number());
+    if (reused != nullptr) reused_systems.back().number = kept.system();  // reused_system_for() moved it there
+    fresh.number = kept.system();
     remember_diagonal_entries(kept.system(), n, nz, rows, columns);
     // A system too large to keep gives its analysis away instead of a copy.
     Analysis numbered;
@@ -642,6 +682,8 @@ void solve(int*, double* a, int*, int* iw, int*, double* work, int*, double* rhs
 }
 
 }  // namespace kkt_ldl_ma27
+
+long long kkt_ldl_analyses() { return analyses_computed.load(std::memory_order_relaxed); }
 
 long long kkt_ldl_orderings() { return orderings_computed.load(std::memory_order_relaxed); }
 

@@ -35,6 +35,9 @@ void install_kkt_ldl_solver();
 /// How many fill-reducing orderings (AMD) the analyses of this process have computed: a system whose pattern was the
 /// last one analysed on its thread reuses that ordering and analysis (tests: the reuse works).
 long long kkt_ldl_orderings();
+/// How many symbolic analyses (an ordering's elimination tree and factor pattern, for one set of delayed rows) the
+/// factorizations of this process have computed: one that a kept system needed before is copied instead (tests).
+long long kkt_ldl_analyses();
 
 /// The four routines in MA27's calling convention (Fortran: every argument by pointer, indices from 1), as
 /// Ipopt calls them; declared here for the tests.
