@@ -286,10 +286,10 @@ struct Analysis {
   std::vector<int> iw;
 };
 
+std::atomic<long long> analyses_computed{0};  // kkt_ldl_analyses()
+
 // The analysis of the ordering `order`: the permuted pattern, the elimination tree and L's column counts
 // (SuiteSparse's ldl_symbolic), L's row indices and row patterns.
-std::atomic<long long> analyses_computed{0};
-
 Analysis analysis_of(int n, int nz, const int* rows, const int* columns, const int* order) {
   analyses_computed.fetch_add(1, std::memory_order_relaxed);
   const auto size = static_cast<std::size_t>(n);
