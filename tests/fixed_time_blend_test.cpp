@@ -308,15 +308,49 @@ TEST(FixedTimeBlend, ShortBlendsFarFromTheOriginKeepAVelocityAtItsLimit) {
 }
 
 // Soak seed 9, problem 619807 (1 joint, 44 waypoints, near-repeated, tolerance 8.7e-9 rad): at the turn-back corner
-// 0.902276 -> 0.90227597 the passing plan turned back 1.2e-8 rad short of the corner, crept down to the next
+// 0.902276 -> 0.90227597 the passing plan turned back 1.1e-8 rad short of the corner, crept down to the next
 // waypoint and crossed the corner's position on its way up. The exact check counted that crossing as the corner's
 // passage and the plan came out `ok`; the sampled check, which searches the waypoints in order, found the next
 // waypoint after the corner missed. The exact check now keeps the order, and both agree on what is returned.
+// The law had taken that corner's cut as 8.3e-9 rad, from the value of the expanded squared distance, whose terms
+// (the blend moves 0.2 rad) swamp a square of 1e-16; from the differences themselves it is 1.1e-8 rad, so the law
+// now narrows that blend and the passing plan holds the tolerance instead of falling back to a stop everywhere.
 TEST(FixedTimeBlend, ATurnBackCornerCutByMoreThanTheToleranceIsNotReturned) {
   const Problem problem = soak::draw_soak_problem(9, 619807).problem;
   const SolveResult result = solve(problem, "blend-fixed");
   ASSERT_TRUE(result.is_usable()) << result.status;
   EXPECT_EQ(soak::sampled_check_failure(result.trajectory, problem.with_defaults()), "") << result.status;
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  EXPECT_LE(result.check.max_deviation, problem.tolerance) << result.status;
+}
+
+// A corner's windows come from its blend at a half window of 1 s, not from the current blend: computed through the
+// current window, the cut's rounding at tolerances of 1e-8 rad and below moved them from round to round and the
+// passing plan never settled (soak seed 9, problem 40, tolerance 2.2e-8 rad: 200 rounds, then the fallback). And
+// whether a corner is cut at all no longer depends on its window: at a tolerance below the former absolute
+// threshold of 1e-12 rad (problem 25, 3.0e-13 rad) two windows swung between the cut's and the predefined one.
+TEST(FixedTimeBlend, CornerWindowsAtTinyTolerancesSettle) {
+  for (const std::int64_t index : {40, 25}) {
+    const Problem problem = soak::draw_soak_problem(9, index).problem;
+    const FixedTimeBlendResult result = fixed_time_blend(problem, SolveOptions{}.blend_fixed_half_time);
+    ASSERT_TRUE(result.status) << index << ": " << result.status.message();
+    EXPECT_FALSE(result.stopped_everywhere) << index << ": " << result.passing_failure;
+  }
+}
+
+// Passing a corner within a tolerance of 1e-7 rad needs its segments slowed to about sqrt(8 tol amax), so a plan
+// that passes the corners can take far longer than stopping at each waypoint; the law returns the shorter (soak seed
+// 9, problem 60, tolerance 8.7e-8 rad: the passing plan took 7,664 s, stopping at every waypoint takes 12.7 s).
+TEST(FixedTimeBlend, NeverSlowerThanStoppingAtEveryTurningWaypoint) {
+  const Problem problem = soak::draw_soak_problem(9, 60).problem;
+  Problem stopping = problem;
+  stopping.tolerance = 0.0;  // a stop wherever the path turns
+  const FixedTimeBlendResult result = fixed_time_blend(problem, SolveOptions{}.blend_fixed_half_time);
+  const FixedTimeBlendResult stopped = fixed_time_blend(stopping, SolveOptions{}.blend_fixed_half_time);
+  ASSERT_TRUE(result.status) << result.status.message();
+  ASSERT_TRUE(stopped.status) << stopped.status.message();
+  EXPECT_FALSE(result.stopped_everywhere) << result.passing_failure;
+  EXPECT_LE(result.trajectory.duration(), stopped.trajectory.duration() * (1.0 + 1e-12));
 }
 
 }  // namespace

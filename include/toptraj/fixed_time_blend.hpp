@@ -34,8 +34,11 @@
 // waypoints next to something that changed, and the re-timing ends when a round changes nothing.
 // Stops instead of passes: a corner whose pass leaves a segment below 90% of its speed limit is tried as a stop
 // (at most 16 corners, most slowed first, each re-timed from the speed limits, or from the settled plan above
-// 200 waypoints) and kept when the whole trajectory gets shorter. If the rounds run out or the exact check
-// fails, every waypoint becomes a stop and the rounds restart; if even that fails, the status says why.
+// 200 waypoints) and kept when the whole trajectory gets shorter; a stop at every waypoint is the answer where it
+// is shorter still (tiny tolerances). A corner's windows for its acceleration, jerk and cut are computed from its
+// blend at a half window of 1 s relative to its waypoint (they scale as 1/h, 1/h^2 and h), so that they do not move
+// with the rounding of the current window and the rounds settle. If the rounds run out or the exact check fails,
+// every waypoint becomes a stop; if even that fails, the status says why.
 // The answer always passed check_trajectory().
 
 #include "toptraj/problem.hpp"

@@ -45,9 +45,14 @@ def test_options_reach_the_method(square_corner):
     assert cold.nlp.cold_iterations is not None and cold.nlp.cold_iterations > 0
     nlopt = toptraj.solve(square_corner, "blend-opt", solver="nlopt")
     assert nlopt.usable and nlopt.duration == pytest.approx(3.4681704103055013, rel=1e-6)
-    short = toptraj.solve(square_corner, "blend-fixed", blend_fixed_half_time=0.05)
-    long = toptraj.solve(square_corner, "blend-fixed", blend_fixed_half_time=0.2)
-    assert short.usable and long.usable and short.duration != long.duration
+    # On the square corner itself the cut sets blend-fixed's window whatever the predefined half time (main gave
+    # the two durations 1.3e-15 apart); with ten times its acceleration limit the predefined window is the one used:
+    # 0.05 s and 0.2 s give 2.15 s and 2.2 s.
+    agile = toptraj.Problem([[0, 0], [1, 0], [1, 1]], 1.0, 10.0, tolerance=0.05, name="square-corner-agile")
+    short = toptraj.solve(agile, "blend-fixed", blend_fixed_half_time=0.05)
+    long = toptraj.solve(agile, "blend-fixed", blend_fixed_half_time=0.2)
+    assert short.usable and long.usable
+    assert short.duration == pytest.approx(2.15, rel=1e-9) and long.duration == pytest.approx(2.2, rel=1e-9)
 
 
 def test_a_method_that_finds_nothing_returns_an_unusable_result():

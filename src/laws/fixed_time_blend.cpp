@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,7 +25,10 @@ constexpr double kSettledChange = 1e-12;
 constexpr double kWindowSettledChange = 1e-9;
 /// Relative margin added when a blend from a moving start (or into a moving end) must be lengthened.
 constexpr double kMovingWindowMargin = 1e-3;
-/// [rad] a blend whose exact cut is below this passes its waypoint (rounding of a straight pass).
+/// [rad] a corner whose blend cuts it by less than this at the window it would have without the cut passes its
+/// waypoint (the rounding of a straight pass). Judged at that window, which the speeds alone fix, and not at the
+/// current one: with the current window, a tolerance below this made a corner's window swing between the cut's
+/// window (whose cut is then below this) and the predefined one, and the re-timing never settled.
 constexpr double kRoundingCut = 1e-12;
 /// Relative length under which a line counts as degenerate (its direction is then taken from the waypoints).
 constexpr double kDegenerateLength = 1e-14;
@@ -128,8 +132,12 @@ LimitRatios blend_limit_ratios(const PieceCoefficients& piece, double duration, 
   return ratios;
 }
 
-/// Exact smallest Euclidean distance between `point` and the piece over [0, duration]: the minimum of the
-/// squared distance, a polynomial of degree 10.
+/// Exact smallest Euclidean distance between `point` and the piece over [0, duration]. It is attained at an end or
+/// at an extremum of the squared distance (a polynomial of degree 10), and evaluated there from the differences
+/// q_j(tau) - point_j themselves, as check_trajectory() does. The expanded square's own value is not used: its
+/// terms are of the size of the blend's extent squared, so a cut of 1e-8 rad on a blend that moves 0.2 rad is lost
+/// in their rounding (soak seed 9, problem 619807: 8.3e-9 rad computed, 1.1e-8 rad true, against a tolerance of
+/// 8.7e-9 rad; the exact check then rejected the plan).
 double piece_distance_to_point(const PieceCoefficients& piece, double duration, const Eigen::VectorXd& point) {
   std::array<double, 2 * kMaxPieceDegree + 1> squared{};
   for (Eigen::Index j = 0; j < piece.rows(); ++j) {
@@ -138,7 +146,20 @@ double piece_distance_to_point(const PieceCoefficients& piece, double duration, 
     for (int a = 0; a <= kMaxPieceDegree; ++a)
       for (int b = 0; b <= kMaxPieceDegree; ++b) squared[a + b] += row[a] * row[b];
   }
-  return std::sqrt(std::max(0.0, minimize_on_interval(squared, 0.0, duration).value));
+  std::array<double, 2 * kMaxPieceDegree + 2> candidates{};
+  const int count = extremum_candidates(squared, 0.0, duration, candidates);
+  double nearest = kInfinity;
+  for (const double tau : std::span(candidates).first(static_cast<std::size_t>(count))) {
+    double squared_distance = 0.0;
+    for (Eigen::Index j = 0; j < piece.rows(); ++j) {
+      auto row = joint_coefficients(piece, j);
+      row[0] -= point(j);
+      const double difference = evaluate_polynomial(row, tau);
+      squared_distance += difference * difference;
+    }
+    nearest = std::min(nearest, std::sqrt(squared_distance));
+  }
+  return nearest;
 }
 
 double path_speed_limit(const Eigen::VectorXd& direction, const JointLimits& limits) {
@@ -210,18 +231,22 @@ TimedPiece departure_piece(const Problem& problem, const Plan& plan, const std::
           duration, {junction.velocity, line_velocity}};
 }
 
-/// A corner's blend checked exactly under one set of inputs (the speeds and directions of its two lines and
-/// its half window; the waypoint and limits are fixed). The rounds re-check a corner whenever a neighbour
-/// changed, often with inputs that did not change, and each fresh stop trial replays the passing plan's rounds
-/// away from the tried stop; a remembered check gives bit for bit the same answer as a new one.
+/// A corner's blend checked exactly under one set of inputs (the speeds and directions of its two lines; the
+/// waypoint and limits are fixed), at a half window of 1 s and relative to its waypoint. With the end velocities
+/// fixed, the blend over a half window h is h times that unit blend at tau / h (velocity_blend_piece), so its cut
+/// scales as h, its acceleration as 1 / h and its jerk as 1 / h^2, and the windows they ask for follow from the unit
+/// blend alone. They are then the same numbers whatever the current window is: computed from the current blend,
+/// they moved with its rounding from round to round (most where the tolerance is tiny, the cut coming from
+/// positions of the waypoints' size), and the re-timing did not settle. The rounds re-check a corner whenever a
+/// neighbour changed, often with inputs that did not change, and each fresh stop trial replays the passing plan's
+/// rounds away from the tried stop; a remembered check gives bit for bit the same answer as a new one.
 struct CornerCheck {
   double incoming_speed = 0.0;
   double outgoing_speed = 0.0;
-  double half_time = 0.0;
   Eigen::VectorXd incoming_direction;
   Eigen::VectorXd outgoing_direction;
-  LimitRatios ratios;
-  double cut = 0.0;  ///< [rad] exact smallest distance from the blend to its waypoint
+  LimitRatios unit_ratios;  ///< at a half window of 1 s (the velocity ratio does not depend on the window)
+  double unit_cut = 0.0;    ///< [rad] exact smallest distance from the unit blend to its waypoint
 };
 
 /// Remembered corner checks, the last kRememberedChecks per corner, shared by every phase of one call.
@@ -232,24 +257,24 @@ class CornerCheckMemo {
 
   const CornerCheck& check(const Problem& problem, const Plan& plan, int corner) {
     const double incoming_speed = plan.speeds[corner - 1], outgoing_speed = plan.speeds[corner];
-    const double half_time = plan.junctions[corner].half_time;
     const Eigen::VectorXd& incoming_direction = plan.lines[corner - 1].direction;
     const Eigen::VectorXd& outgoing_direction = plan.lines[corner].direction;
     std::vector<CornerCheck>& remembered = checks_[corner];
     for (const CornerCheck& check : remembered)
       if (check.incoming_speed == incoming_speed && check.outgoing_speed == outgoing_speed &&
-          check.half_time == half_time && check.incoming_direction == incoming_direction &&
-          check.outgoing_direction == outgoing_direction)
+          check.incoming_direction == incoming_direction && check.outgoing_direction == outgoing_direction)
         return check;
     CornerCheck fresh;
     fresh.incoming_speed = incoming_speed;
     fresh.outgoing_speed = outgoing_speed;
-    fresh.half_time = half_time;
     fresh.incoming_direction = incoming_direction;
     fresh.outgoing_direction = outgoing_direction;
-    const TimedPiece piece = corner_piece(problem, plan, plan.lines, corner);
-    fresh.ratios = blend_limit_ratios(piece.coefficients, piece.duration, piece.ends, problem.limits);
-    fresh.cut = piece_distance_to_point(piece.coefficients, piece.duration, problem.waypoint(corner));
+    const Eigen::VectorXd incoming = incoming_speed * incoming_direction;
+    const Eigen::VectorXd outgoing = outgoing_speed * outgoing_direction;
+    constexpr double kUnitWindow = 2.0;  // [s] a half window of 1 s
+    const PieceCoefficients unit = velocity_blend_piece(-incoming, incoming, outgoing, kUnitWindow);
+    fresh.unit_ratios = blend_limit_ratios(unit, kUnitWindow, {incoming, outgoing}, problem.limits);
+    fresh.unit_cut = piece_distance_to_point(unit, kUnitWindow, Eigen::VectorXd::Zero(problem.joint_count()));
     if (remembered.size() < kRememberedChecks) {
       remembered.push_back(std::move(fresh));
       return remembered.back();
@@ -359,18 +384,19 @@ bool retime_round(const Problem& problem, Plan& plan, double predefined_half_tim
     Junction& junction = plan.junctions[k];
     if (junction.stop || !plan.dirty[k]) continue;
     const CornerCheck& check = memo.check(problem, plan, k);
-    const LimitRatios ratios = check.ratios;
+    const LimitRatios ratios = check.unit_ratios;
     if (ratios.velocity > 1.0 + kSettledChange) {  // cannot happen when both lines respect their limits: a guard
       lower(k - 1, plan.speeds[k - 1] / ratios.velocity);
       lower(k, plan.speeds[k] / ratios.velocity);
       continue;
     }
-    const double cut = check.cut;
-    const double window_for_acceleration = junction.half_time * ratios.acceleration;
-    const double window_for_jerk = junction.half_time * std::sqrt(ratios.jerk);
+    // The windows at which the acceleration, the jerk and the cut reach their limits, from the unit blend.
+    const double window_for_acceleration = ratios.acceleration;
+    const double window_for_jerk = std::sqrt(ratios.jerk);
     const double window_needed = std::max(window_for_acceleration, window_for_jerk);
+    const double uncut_window = std::max(predefined_half_time, window_needed);
     double window_for_cut = kInfinity;
-    if (cut > kRoundingCut) {
+    if (uncut_window * check.unit_cut > kRoundingCut) {
       if (problem.tolerance == 0.0) {  // a real corner with no tolerance: come to rest at the waypoint
         junction.stop = true;
         junction.velocity = Eigen::VectorXd::Zero(problem.joint_count());
@@ -379,7 +405,7 @@ bool retime_round(const Problem& problem, Plan& plan, double predefined_half_tim
         window_changed(k);
         continue;
       }
-      window_for_cut = junction.half_time * problem.tolerance / cut;
+      window_for_cut = problem.tolerance / check.unit_cut;
     }
     if (window_needed <= window_for_cut * (1.0 + kSettledChange)) {
       const double window = std::clamp(predefined_half_time, std::min(window_needed, window_for_cut), window_for_cut);
@@ -585,6 +611,21 @@ FixedTimeBlendResult fixed_time_blend(const Problem& input, double blend_half_ti
   const Problem problem = input.with_defaults();
   FixedTimeBlendResult result;
   CornerCheckMemo memo(problem.waypoint_count());
+  std::string failure;  // why the last plan built failed the exact check
+  const auto checked = [&](const Plan& plan) -> std::optional<Trajectory> {
+    Trajectory trajectory = build_trajectory(problem, plan);
+    failure = check_trajectory(trajectory, problem).first_failure(problem);
+    if (!failure.empty()) return std::nullopt;
+    return trajectory;
+  };
+  // Stopping at every waypoint: the answer when no passing plan holds, and the plan to beat. Where the tolerance is
+  // tiny, a corner passed within it needs its segments slowed to about sqrt(8 tol amax), and every plan that passes
+  // the corners takes far longer than stopping at each (soak seed 9, problem 0: 3.3e5 s against 14 s).
+  const std::vector<bool> every_stop(static_cast<std::size_t>(problem.waypoint_count()), true);
+  Plan stopping = initial_plan(problem, blend_half_time, every_stop);
+  const bool stopping_settled = settle(problem, stopping, blend_half_time, memo, result.retiming_rounds);
+  std::optional<std::string> stopping_failure;  // set once the stopping plan failed the exact check
+
   const std::vector<bool> no_forced_stops(static_cast<std::size_t>(problem.waypoint_count()), false);
   Plan passing = initial_plan(problem, blend_half_time, no_forced_stops);
   std::string why = "re-timing did not settle within " + std::to_string(kMaxRetimingRounds) + " rounds";
@@ -609,28 +650,32 @@ FixedTimeBlendResult fixed_time_blend(const Problem& input, double blend_half_ti
         best_duration = duration;
       }
     }
+    if (stopping_settled && plan_duration(stopping) < best_duration) {
+      if (std::optional<Trajectory> trajectory = checked(stopping)) {
+        fill_result(result, stopping, std::move(*trajectory));
+        return result;
+      }
+      stopping_failure = failure;
+    }
     for (const Plan* plan : {&best, &passing}) {
-      Trajectory trajectory = build_trajectory(problem, *plan);
-      const std::string failure = check_trajectory(trajectory, problem).first_failure(problem);
-      if (failure.empty()) {
-        fill_result(result, *plan, std::move(trajectory));
+      if (std::optional<Trajectory> trajectory = checked(*plan)) {
+        fill_result(result, *plan, std::move(*trajectory));
         return result;
       }
       why = "exact check failed: " + failure;
     }
   }
-  const std::vector<bool> every_stop(static_cast<std::size_t>(problem.waypoint_count()), true);
-  Plan stopping = initial_plan(problem, blend_half_time, every_stop);
-  if (settle(problem, stopping, blend_half_time, memo, result.retiming_rounds)) {
-    Trajectory trajectory = build_trajectory(problem, stopping);
-    const std::string failure = check_trajectory(trajectory, problem).first_failure(problem);
-    if (failure.empty()) {
-      fill_result(result, stopping, std::move(trajectory));
-      result.stopped_everywhere = true;
-      result.passing_failure = why;
-      return result;
+  if (stopping_settled) {
+    if (!stopping_failure) {
+      if (std::optional<Trajectory> trajectory = checked(stopping)) {
+        fill_result(result, stopping, std::move(*trajectory));
+        result.stopped_everywhere = true;
+        result.passing_failure = why;
+        return result;
+      }
+      stopping_failure = failure;
     }
-    why += "; with a stop at every waypoint: exact check failed: " + failure;
+    why += "; with a stop at every waypoint: exact check failed: " + *stopping_failure;
   } else {
     why += "; also with a stop at every waypoint";
   }
