@@ -353,5 +353,17 @@ TEST(FixedTimeBlend, NeverSlowerThanStoppingAtEveryTurningWaypoint) {
   EXPECT_LE(result.trajectory.duration(), stopped.trajectory.duration() * (1.0 + 1e-12));
 }
 
+// Where neighbouring corners bind together the speeds they share converge geometrically, slowly: soak seed 9,
+// problems 5971, 7736 and 9826 need 200-438 rounds per phase. With a limit of 200 they stopped at every waypoint
+// (28.5, 20.0 and 40.8 s instead of 21.5, 13.1 and 24.4 s).
+TEST(FixedTimeBlend, SlowlyConvergingSpeedsSettleWithinTheRoundLimit) {
+  for (const std::int64_t index : {5971, 7736, 9826}) {
+    const Problem problem = soak::draw_soak_problem(9, index).problem;
+    const FixedTimeBlendResult result = fixed_time_blend(problem, SolveOptions{}.blend_fixed_half_time);
+    ASSERT_TRUE(result.status) << index << ": " << result.status.message();
+    EXPECT_FALSE(result.stopped_everywhere) << index << ": " << result.passing_failure;
+  }
+}
+
 }  // namespace
 }  // namespace toptraj

@@ -50,8 +50,10 @@
 
 namespace toptraj {
 
-/// Round limit of each re-timing phase (the passing plan, each stop trial, the stop-everywhere plan).
-inline constexpr int kMaxRetimingRounds = 200;
+/// Round limit of each re-timing phase (the passing plan, each stop trial, the stop-everywhere plan). Neighbouring
+/// corners share a segment's speed, so where several bind the speeds converge geometrically: soak seed 9's slowest
+/// of its first 10,000 problems (5971, 7736, 9826) needed 200-438 rounds per phase. 200 made those three fall back.
+inline constexpr int kMaxRetimingRounds = 1000;
 
 /// What fixed_time_blend() produced.
 struct FixedTimeBlendResult {
