@@ -44,10 +44,10 @@ int show_problem(const SoakOptions& options, std::int64_t index) {
   toptraj::SolveOptions solve_options;
   solve_options.max_solve_time = options.max_solve_time;
   for (const std::string& method : toptraj::soak::soak_methods(options)) {
-    const toptraj::SolveResult result = toptraj::solve(drawn.problem, method, solve_options);
-    std::cout << method << ": " << result.status << " (duration " << result.trajectory.duration() << " s, solve "
-              << 1e-3 * result.solve_time_ms << " s)\n";
-    toptraj::soak::soak_one(drawn, index, method, tally, solve_options);
+    const std::optional<toptraj::SolveResult> result = toptraj::soak::soak_one(drawn, index, method, tally, solve_options);
+    if (result)  // a throw is in the tally's notable problems
+      std::cout << method << ": " << result->status << " (duration " << result->trajectory.duration() << " s, solve "
+                << 1e-3 * result->solve_time_ms << " s)\n";
   }
   std::cout << toptraj::soak::tally_markdown(tally);
   return tally.violations() == 0 ? 0 : 1;

@@ -91,8 +91,8 @@ std::vector<std::string> soak_methods(const SoakOptions& options) {
   return methods;
 }
 
-void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally,
-              const SolveOptions& solve_options) {
+std::optional<SolveResult> soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method,
+                                    Tally& tally, const SolveOptions& solve_options) {
   const std::string kind(kind_name(drawn.kind));
   OutcomeCounts& counts = tally.counts[method][kind];
   ++counts.problems;
@@ -102,19 +102,23 @@ void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& m
     result = solve(drawn.problem, method, solve_options);
   } catch (const std::exception& error) {
     ++counts.violations;
-    return notable("violation", std::string("solve() threw: ") + error.what());
+    notable("violation", std::string("solve() threw: ") + error.what());
+    return std::nullopt;
   } catch (...) {
     ++counts.violations;
-    return notable("violation", "solve() threw a non-standard exception");
+    notable("violation", "solve() threw a non-standard exception");
+    return std::nullopt;
   }
   counts.solve_seconds += 1e-3 * result.solve_time_ms;
   if (!result.is_usable()) {
     ++counts.failures[status_group(result.status)];
-    return notable("failure", result.status);
+    notable("failure", result.status);
+    return result;
   }
   if (std::string violation = violation_of(result, drawn.problem); !violation.empty()) {
     ++counts.violations;
-    return notable("violation", violation + " (status " + result.status + ")");
+    notable("violation", violation + " (status " + result.status + ")");
+    return result;
   }
   if (result.termination == Termination::success) {
     ++counts.successes;
@@ -122,6 +126,7 @@ void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& m
     ++counts.fallbacks[status_group(result.status)];
     notable("fallback", result.status);
   }
+  return result;
 }
 
 Tally run_soak(const SoakOptions& options) {

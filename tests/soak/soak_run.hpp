@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,10 @@ bool uses_nlp(const std::string& method);
 /// The methods of `options` (all registered ones when empty).
 std::vector<std::string> soak_methods(const SoakOptions& options);
 
-/// One method on one problem (solved with `solve_options`), checked three ways, added to `tally`.
-void soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method, Tally& tally,
-              const SolveOptions& solve_options = {});
+/// One method on one problem (solved with `solve_options`), checked three ways, added to `tally`. Returns the
+/// result, or nothing when solve() threw (a violation).
+std::optional<SolveResult> soak_one(const SoakProblem& drawn, std::int64_t index, const std::string& method,
+                                    Tally& tally, const SolveOptions& solve_options = {});
 
 /// Runs the soak; returns the tally of every chunk this run's shard holds (from the log and newly run).
 Tally run_soak(const SoakOptions& options);

@@ -116,7 +116,7 @@ std::string tally_markdown(const Tally& tally) {
     OutcomeCounts total;
     for (const auto& [kind, counts] : kinds) total.add(counts);
     out << "### " << method << "\n\n"
-        << "| kind | problems | successes | fallbacks | failures | violations | mean solve [ms] |\n"
+        << "| kind | problems | successes | fallbacks | failures | violations | mean solve, wall clock [ms] |\n"
         << "|---|---:|---:|---:|---:|---:|---:|\n";
     auto row = [&](const std::string& name, const OutcomeCounts& counts) {
       char mean[32];
