@@ -143,7 +143,7 @@ TEST(TrapezoidStop, ShortRampsOnAVeryLongSegmentAreKept) {
   problem.tolerance = 0.001;
   const SolveResult result = solve(problem, "trapezoid-stop");
   ASSERT_TRUE(result.is_usable()) << result.status;
-  EXPECT_EQ(result.check.max_velocity_jump, 0.0);
+  EXPECT_LE(result.check.max_velocity_jump, 1e-12);  // 3.05e-5 rad/s before
   expect_stops_at_every_waypoint(problem, result, "fuzz finding");
 }
 
