@@ -14,6 +14,7 @@
 #include <string>
 
 #include "test_support.hpp"
+#include "toptraj/synchronization.hpp"
 #include "toptraj/trajectory_check.hpp"
 
 namespace toptraj {
@@ -491,12 +492,12 @@ TEST(ProfilesToTrajectory, ALastRampShorterThanTheDurationsSlackStaysARamp) {
   EXPECT_EQ(2.0 * trajectory.piece_coefficients(last)(1, 2), 1.0);  // the ramp's acceleration, not a coast's 0
 }
 
-// A first ramp shorter than a negligible piece (4 ulps of the duration) has no piece of its own: the piece after it
+// A first ramp negligible in time (4 ulps of the duration) and in speed has no piece of its own: the piece after it
 // starts a little before the coast and must still coast. Joint 0 ramps up and down over 1e5 s; joint 1 ramps for
-// 2e-11 s at 10 rad/s^2 and then coasts at 2e-10 rad/s. Its first piece, up to joint 0's switch at 5e4 s, came out
-// as a rest at its start velocity, and the next piece began 1e-5 rad (5e4 s of the coast) away from its end.
+// 2e-17 s at 10 rad/s^2 and then coasts at 2e-16 rad/s. Its first piece, up to joint 0's switch at 5e4 s, came out
+// as a rest at its start velocity, and the next piece began 1e-11 rad (5e4 s of the coast) away from its end.
 TEST(ProfilesToTrajectory, APieceAfterADroppedFirstRampCoasts) {
-  constexpr double kDuration = 1e5, kHalf = 0.5 * kDuration, kRamp = 2e-11, kCoastVelocity = 10.0 * kRamp;
+  constexpr double kDuration = 1e5, kHalf = 0.5 * kDuration, kRamp = 2e-17, kCoastVelocity = 10.0 * kRamp;
   BangCoastBangProfile triangle;  // 25,000 rad: up at 1e-5 rad/s^2 to 0.5 rad/s, and down again
   triangle.phase_durations = {kHalf, 0.0, kHalf};
   triangle.phase_accelerations = {1e-5, 0.0, -1e-5};
@@ -510,7 +511,9 @@ TEST(ProfilesToTrajectory, APieceAfterADroppedFirstRampCoasts) {
   creeping.phase_start_times = {0.0, kRamp, kDuration, kDuration};
   creeping.phase_start_velocities = {0.0, kCoastVelocity, kCoastVelocity, kCoastVelocity};
   creeping.phase_start_positions = {0.0, ramp_distance, ramp_distance + kCoastVelocity * coast, ramp_distance + kCoastVelocity * coast};
-  ASSERT_LT(kRamp, 4.0 * std::numeric_limits<double>::epsilon() * kDuration);  // too short for a piece
+  // Too short and too small for a piece of its own.
+  ASSERT_LT(kRamp, 4.0 * std::numeric_limits<double>::epsilon() * kDuration);
+  ASSERT_LT(kCoastVelocity, 4.0 * std::numeric_limits<double>::epsilon());
   const std::vector<BangCoastBangProfile> profiles{triangle, creeping};
   const Trajectory trajectory = profiles_to_trajectory(profiles, Eigen::VectorXd::Zero(2));
   ASSERT_EQ(trajectory.piece_count(), 2);
@@ -519,6 +522,35 @@ TEST(ProfilesToTrajectory, APieceAfterADroppedFirstRampCoasts) {
   const double first_end = first(1, 0) + first(1, 1) * kHalf + first(1, 2) * kHalf * kHalf;
   EXPECT_NEAR(first_end, trajectory.piece_coefficients(1)(1, 0), 1e-15);
   EXPECT_NEAR(trajectory.position_at(kDuration)(1), creeping.phase_start_positions[3], 1e-15);
+}
+
+// Ramps far shorter than 4 ulps of a 1.7e10-s segment still change the speed by far more than a rounding, so each
+// keeps a piece of its own, and the pieces between late switches whose times round together are placed by their
+// exact times to go. Joint 2 ramps for 1.5e-5 s to its 1.5e-5 rad/s limit, joint 0 for 5.8e-11 s, joint 1 for
+// 1.7e-49 s (a fuzz input of session 15, its last segment). Before, the ramps were left out, the velocity stepped
+// by 1.5e-5 rad/s at each end, and joint 1's last piece was evaluated 5.8e-11 s back along its 1.7e-49-s last ramp.
+TEST(ProfilesToTrajectory, RampsFarBelowTheDurationsUlpsKeepTheirPiecesOnAVeryLongSegment) {
+  const std::vector<BangCoastBangInput> inputs{{1.000001907338633, 0.0, 0.0, 1.0, 1.0000000000142675},
+                                               {-2.938735888003363e-39, 0.0, 0.0, 1.0, 1.0},
+                                               {262144.0000305176, 0.0, 0.0, 1.52587890625e-05, 1.0}};
+  std::vector<BangCoastBangProfile> profiles(inputs.size());
+  const double duration = time_synchronize(inputs, profiles);
+  ASSERT_GT(duration, 1.7e10);
+  ASSERT_LT(profiles[2].phase_durations[0], 4.0 * std::numeric_limits<double>::epsilon() * duration);
+  const Trajectory trajectory = profiles_to_trajectory(profiles, Eigen::VectorXd::Zero(3));
+  for (int piece = 0; piece < trajectory.piece_count(); ++piece) {
+    const PieceCoefficients& c = trajectory.piece_coefficients(piece);
+    const double h = trajectory.piece_duration(piece);
+    const Eigen::VectorXd start_velocity = c.col(1), end_velocity = c.col(1) + 2.0 * h * c.col(2);
+    const Eigen::VectorXd expected_start =
+        piece == 0 ? Eigen::VectorXd::Zero(3)
+                   : Eigen::VectorXd(trajectory.piece_coefficients(piece - 1).col(1) +
+                                     2.0 * trajectory.piece_duration(piece - 1) * trajectory.piece_coefficients(piece - 1).col(2));
+    EXPECT_LE((start_velocity - expected_start).cwiseAbs().maxCoeff(), 1e-15) << "piece " << piece;
+    if (piece + 1 == trajectory.piece_count()) {
+      EXPECT_LE(end_velocity.cwiseAbs().maxCoeff(), 1e-15);
+    }
+  }
 }
 
 }  // namespace

@@ -79,18 +79,27 @@ double piece_duration(const Breakpoint& start, const Breakpoint& end) {
   return start.to_go_is_exact && end.to_go_is_exact ? start.to_go - end.to_go : end.time - start.time;
 }
 
-// A joint's state at the start of a piece, with the acceleration of the phase that holds the piece (`middle`).
+// The phase of `profile` that holds the piece from `start` to `end`. A piece between two last switches is placed by
+// its times to go, which are exact: by its time, rounded, a 1.7e-49-s last ramp at 1.7e10 s held a 5.8e-11-s piece
+// after it, whose start was then evaluated 5.8e-11 s back along that ramp (fuzz finding, session 16).
+int phase_of_piece(const BangCoastBangProfile& profile, const Breakpoint& start, const Breakpoint& end, double duration) {
+  const double first_switch = std::clamp(profile.phase_start_times[1], 0.0, duration);
+  const double last_ramp = std::clamp(profile.phase_durations[2], 0.0, duration);
+  const double middle = 0.5 * (start.time + end.time);
+  if (start.to_go_is_exact && end.to_go_is_exact) {
+    if (0.5 * (start.to_go + end.to_go) < last_ramp) return 2;
+    return middle < first_switch ? 0 : 1;
+  }
+  return middle < first_switch ? 0 : (middle < duration - last_ramp ? 1 : 2);
+}
+
+// A joint's state at the start of a piece in `phase` (phase_of_piece()).
 // A piece late in the trajectory starts at a time to go: its last ramp and the coast before it are evaluated back
 // from the profile's end, so that a short last ramp after a long segment ends in the profile's own end state.
 // Evaluated forward, it missed that state by its acceleration times the rounding of the breakpoints' times, and
 // stepped over a velocity limit that it ends at by 1 + 5.6e-7 of it (soak, seed 9, problem 107899, a 2.6e-8-s
 // ramp at 2.8e5 s).
-ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Breakpoint& start, double middle,
-                                  double duration) {
-  // The phase, against the same switch times that the breakpoints have (profiles_to_trajectory()).
-  const double first_switch = std::clamp(profile.phase_start_times[1], 0.0, duration);
-  const double last_switch = duration - std::clamp(profile.phase_durations[2], 0.0, duration);
-  const int phase = middle < first_switch ? 0 : (middle < last_switch ? 1 : 2);
+ProfileState state_at_piece_start(const BangCoastBangProfile& profile, const Breakpoint& start, int phase) {
   const double acceleration = profile.phase_accelerations[phase];
   if (!start.to_go_is_exact || phase == 0) {
     // The phase's own motion at the piece's start, even where the piece starts a negligible time before that phase
@@ -136,23 +145,31 @@ Trajectory profiles_to_trajectory(std::span<const BangCoastBangProfile> profiles
     breakpoints.push_back({first_switch, duration - first_switch, false});
     breakpoints.push_back({duration - last_ramp, last_ramp, true});
   }
-  std::sort(breakpoints.begin(), breakpoints.end(), [](const Breakpoint& a, const Breakpoint& b) { return a.time < b.time; });
+  // Late switches can round to the same time (a 5.8e-11-s last ramp at 1.7e10 s); their times to go keep them in order.
+  std::sort(breakpoints.begin(), breakpoints.end(), [](const Breakpoint& a, const Breakpoint& b) {
+    return a.time < b.time || (a.time == b.time && a.to_go > b.to_go);
+  });
 
   Trajectory trajectory(joint_count);
   Eigen::VectorXd position(joint_count), velocity(joint_count), acceleration(joint_count);
-  const double negligible = detail::negligible_piece_duration(duration);
+  // Speeds up to this are the profiles' own: their rounding is what a left-out piece may change.
+  double speed_scale = 0.0;
+  for (const BangCoastBangProfile& profile : profiles)
+    for (const double speed : profile.phase_start_velocities) speed_scale = std::max(speed_scale, std::abs(speed));
   Breakpoint piece_start = breakpoints.front();
   for (std::size_t k = 1; k < breakpoints.size(); ++k) {
     const Breakpoint& piece_end = k + 1 == breakpoints.size() ? Breakpoint{duration, 0.0, true} : breakpoints[k];
     const double piece_length = piece_duration(piece_start, piece_end);
-    if (piece_length <= negligible) continue;
-    const double middle = 0.5 * (piece_start.time + piece_end.time);
+    if (!(piece_length > 0.0)) continue;
     for (int joint = 0; joint < joint_count; ++joint) {
-      const ProfileState start = state_at_piece_start(profiles[joint], piece_start, middle, duration);
+      const int phase = phase_of_piece(profiles[joint], piece_start, piece_end, duration);
+      const ProfileState start = state_at_piece_start(profiles[joint], piece_start, phase);
       position(joint) = start_positions(joint) + start.position;
       velocity(joint) = start.velocity;
       acceleration(joint) = start.acceleration;
     }
+    const double speed_change = acceleration.cwiseAbs().maxCoeff() * piece_length;
+    if (detail::is_negligible_piece(piece_length, duration, speed_change, speed_scale)) continue;
     trajectory.append_piece(piece_length, constant_acceleration_piece(position, velocity, acceleration));
     piece_start = piece_end;
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Private helpers shared by the bang-coast-bang files (src/laws/bang_coast_bang*.cpp).
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 
@@ -16,6 +17,15 @@ inline constexpr double kBangCoastBangRelativeSlack = 1e-12;
 /// level: at 1e-12 of the duration, 1e5-s soak trajectories broke their velocity limits by 1e-9 to 1.5e-8 and
 /// stepped in velocity by up to 9e-7 rad/s at the breakpoints of the merged pieces.
 inline double negligible_piece_duration(double duration) { return 4.0 * std::numeric_limits<double>::epsilon() * duration; }
+
+/// True when a piece of `piece_duration` s may be left out of a trajectory of `duration` s: it is negligible in time
+/// and its speed change [rad/s] is a rounding of speeds up to `speed_scale` (at least 1 rad/s). A short piece is not
+/// always a small change: on a 1.7e10-s segment a 1.5e-5-s ramp to a 1.5e-5 rad/s limit is below 4 ulps of the
+/// duration, and leaving it out stepped the velocity by that limit (fuzz finding, session 15).
+inline bool is_negligible_piece(double piece_duration, double duration, double speed_change, double speed_scale) {
+  const double negligible_speed_change = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, speed_scale);
+  return piece_duration <= negligible_piece_duration(duration) && speed_change <= negligible_speed_change;
+}
 
 /// The input after validate_bang_coast_bang_input(), with v0 and vT clamped into [-vM, vM].
 BangCoastBangInput checked_input(const BangCoastBangInput& input);

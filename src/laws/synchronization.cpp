@@ -186,16 +186,11 @@ PhaseSynchronization synchronize_in_phase(const SegmentEnds& ends, const JointLi
   result.path_profile = minimum_time_profile({result.length, start_speed, end_speed, velocity_limit, acceleration_limit});
 
   const double duration = result.path_profile.duration();
-  const double negligible = detail::negligible_piece_duration(duration);
-  // A phase is left out only when it is negligible in speed as well as in time: on a long segment a ramp of a few
-  // ulps of the duration can still change the speed by far more than a rounding (fuzz finding, session 15: a
-  // 1.5e-5 s ramp to the 1.5e-5 rad/s limit on a 1.7e10 s segment, left out, made a velocity step of that size).
-  const double negligible_speed_change = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, velocity_limit);
   result.trajectory = Trajectory(static_cast<int>(result.direction.size()));
   for (int phase = 0; phase < 3; ++phase) {
     const double phase_duration = result.path_profile.phase_durations[phase];
     const double speed_change = std::abs(result.path_profile.phase_accelerations[phase]) * phase_duration;
-    if (phase_duration <= negligible && speed_change <= negligible_speed_change) continue;
+    if (detail::is_negligible_piece(phase_duration, duration, speed_change, velocity_limit)) continue;
     if (!(phase_duration > 0.0)) continue;
     const Eigen::VectorXd position = ends.start_position + result.path_profile.phase_start_positions[phase] * result.direction;
     const Eigen::VectorXd velocity = result.path_profile.phase_start_velocities[phase] * result.direction;
