@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -20,6 +21,7 @@
 #include "nlp_test_support.hpp"
 #include "test_support.hpp"
 #include "toptraj/polynomial_segments.hpp"
+#include "toptraj/problem_file.hpp"
 #include "toptraj/solve.hpp"
 
 namespace toptraj {
@@ -502,14 +504,29 @@ class NoStallAcceptanceBackend final : public NlpBackend {
   }
 };
 
+// The default adapter with NlpRunOptions::keep_acceptable_stall off: spline-opt's conservative run as it was before
+// it kept a stall, continued by MUMPS like every other stalled run.
+class StallNotKeptBackend final : public NlpBackend {
+ public:
+  const char* name() const override { return "ipopt"; }
+  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
+    NlpRunOptions continued = options;
+    continued.keep_acceptable_stall = false;
+    return detail::ipopt_backend().solve(nlp, start, continued);
+  }
+};
+
 // With accept_unpivoted_stall, an unpivoted run stalled at Ipopt's acceptable level is continued by MUMPS from its
 // point and multipliers instead of rerun from the start: on the 100-waypoint walk of seed 1 both of spline-opt's runs
-// stall there (docs/spline-opt.md); fewer iterations, and MUMPS' own answer to 1e-9 relative.
+// stall there when the conservative run keeps no stall (docs/spline-opt.md); fewer iterations, and MUMPS' own answer
+// to 1e-9 relative.
 TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
   const Problem problem = bench::arm_walk(100, 1);
-  const SolveResult continued = solve(problem, "spline-opt");
-  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
   SolveOptions options;
+  const StallNotKeptBackend continuing;
+  options.nlp_backend = &continuing;
+  const SolveResult continued = solve(problem, "spline-opt", options);
+  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
   const NoStallAcceptanceBackend rerun_from_start;
   options.nlp_backend = &rerun_from_start;
   const SolveResult rerun = solve(problem, "spline-opt", options);
@@ -524,13 +541,14 @@ TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
 }
 
 // The default adapter with NlpRunOptions::constant_jacobian_regularization off: the regularization of spline-opt's
-// exact run before that option.
+// exact run before that option (and, as then, no stall kept by the conservative run).
 class ShrinkingJacobianRegularizationBackend final : public NlpBackend {
  public:
   const char* name() const override { return "ipopt"; }
   NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
     NlpRunOptions shrinking = options;
     shrinking.constant_jacobian_regularization = false;
+    shrinking.keep_acceptable_stall = false;
     return detail::ipopt_backend().solve(nlp, start, shrinking);
   }
 };
@@ -542,9 +560,11 @@ class ShrinkingJacobianRegularizationBackend final : public NlpBackend {
 // answer to 1e-9 relative.
 TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStalls) {
   const Problem problem = bench::arm_walk(100, 1);
-  const SolveResult constant = solve(problem, "spline-opt");
-  ASSERT_EQ(constant.termination, Termination::success) << constant.status;
   SolveOptions options;
+  const StallNotKeptBackend constant_backend;
+  options.nlp_backend = &constant_backend;
+  const SolveResult constant = solve(problem, "spline-opt", options);
+  ASSERT_EQ(constant.termination, Termination::success) << constant.status;
   const ShrinkingJacobianRegularizationBackend shrinking_backend;
   options.nlp_backend = &shrinking_backend;
   const SolveResult shrinking = solve(problem, "spline-opt", options);
@@ -555,6 +575,56 @@ TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStall
   ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
   EXPECT_LT(constant.nlp.iterations, shrinking.nlp.iterations);
   EXPECT_NEAR(constant.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+}
+
+// NlpRunOptions::keep_acceptable_stall (spline-opt's conservative run): on the 100-waypoint walk of seed 1 the
+// conservative run stalls at Ipopt's acceptable level, and the exact run starts from that point instead of MUMPS'
+// continuation of it. More of its pieces are loose there, and the answer came out 0.14 % shorter (52.877 s against
+// 52.950 s when this was written; docs/performance.md, "Session 16").
+TEST(SplineOpt, AKeptStallStartsTheExactRunAndShortensTheAnswer) {
+  const Problem problem = bench::arm_walk(100, 1);
+  const RecordingBackend recording;
+  SolveOptions options;
+  options.nlp_backend = &recording;
+  const SolveResult kept = solve(problem, "spline-opt", options);
+  ASSERT_EQ(kept.termination, Termination::success) << kept.status;
+  const StallNotKeptBackend continuing;
+  options.nlp_backend = &continuing;
+  const SolveResult continued = solve(problem, "spline-opt", options);
+  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
+  const std::vector<NlpRunOptions> runs = recording.options();
+  const std::vector<std::string> statuses = recording.statuses();
+  ASSERT_EQ(runs.size(), 2u);  // the conservative run, its stall kept, and the exact run
+  EXPECT_TRUE(runs[0].keep_acceptable_stall);
+  EXPECT_EQ(statuses[0], "Solved_To_Acceptable_Level") << "no stall: the test no longer exercises a kept one";
+  EXPECT_FALSE(runs[1].keep_acceptable_stall);
+  EXPECT_LT(kept.trajectory.duration(), continued.trajectory.duration() * (1.0 - 1e-4));
+}
+
+// Where a kept stall's point has no loose piece (nothing for the exact run to do), the conservative run goes again
+// without keeping it, continued by MUMPS as before: bundled problem random-0121, the answer of the runs that keep no
+// stall, bit for bit.
+TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsRunAgainAsBefore) {
+  const Problem problem = load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" /
+                                            "random-0121.json").problem;
+  const RecordingBackend recording;
+  SolveOptions options;
+  options.nlp_backend = &recording;
+  const SolveResult kept = solve(problem, "spline-opt", options);
+  ASSERT_EQ(kept.termination, Termination::success) << kept.status;
+  const StallNotKeptBackend continuing;
+  options.nlp_backend = &continuing;
+  const SolveResult continued = solve(problem, "spline-opt", options);
+  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
+  EXPECT_EQ(kept.trajectory.duration(), continued.trajectory.duration());
+  const std::vector<NlpRunOptions> runs = recording.options();
+  const std::vector<std::string> statuses = recording.statuses();
+  ASSERT_GE(runs.size(), 2u);
+  EXPECT_TRUE(runs[0].keep_acceptable_stall);
+  EXPECT_EQ(statuses[0], "Solved_To_Acceptable_Level") << "no stall: the test no longer exercises a kept one";
+  EXPECT_FALSE(runs[1].keep_acceptable_stall);
+  EXPECT_FALSE(runs[1].constant_jacobian_regularization);  // the conservative run again, not the exact one
+  EXPECT_GT(kept.nlp.iterations, continued.nlp.iterations);  // both attempts' cost is reported
 }
 
 TEST(SplineOpt, NloptAgreesAndColdStartsAreReported) {

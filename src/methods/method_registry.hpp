@@ -17,6 +17,8 @@ struct MethodOutcome {
   std::string status = "ok";
   Trajectory trajectory;
   NlpStatistics nlp;
+  /// The NLP run behind the result ended at its solver's acceptable level only (NlpRun::at_acceptable_level).
+  bool solver_at_acceptable_level = false;
   /// The exact check of `trajectory` for the problem the method received, when the method ran it: solve() then
   /// gates on it instead of checking again.
   std::optional<TrajectoryCheck> check;

@@ -88,6 +88,7 @@ GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, co
   run_options.adaptive_barrier = parts.adaptive_barrier;
   run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
   run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
+  run_options.keep_acceptable_stall = parts.keep_acceptable_stall;
   run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
   run_options.fast_step_computation = parts.fast_step_computation;
   run_options.steep_barrier_decrease = parts.steep_barrier_decrease;
@@ -255,12 +256,16 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
     statistics.cold_solve_time_ms = cold.solve_time_ms;
   }
 
+  MethodOutcome outcome;
   if (!why.empty()) {
     if (!run.converged && solved && solved->duration < warm.duration) warm = std::move(*solved);
-    return fallback(why);
+    outcome = fallback(why);
+  } else {
+    if (warm.duration < solved->duration) solved = std::move(warm);
+    outcome = outcome_of(Termination::success, "ok", std::move(*solved), statistics);
   }
-  if (warm.duration < solved->duration) solved = std::move(warm);
-  return outcome_of(Termination::success, "ok", std::move(*solved), statistics);
+  outcome.solver_at_acceptable_level = run.at_acceptable_level;
+  return outcome;
 }
 
 MethodOutcome solve_from_first_passing_candidate(

@@ -59,6 +59,7 @@ struct NlpMethodParts {
   bool adaptive_barrier = false;       ///< NlpRunOptions::adaptive_barrier for every run
   bool unpivoted_kkt_factorization = false;  ///< NlpRunOptions::unpivoted_kkt_factorization for every run
   bool accept_unpivoted_stall = false;       ///< NlpRunOptions::accept_unpivoted_stall for every run
+  bool keep_acceptable_stall = false;        ///< NlpRunOptions::keep_acceptable_stall for every run
   bool constant_jacobian_regularization = false;  ///< NlpRunOptions::constant_jacobian_regularization for every run
   bool fast_step_computation = false;  ///< NlpRunOptions::fast_step_computation for every run
   bool steep_barrier_decrease = false;  ///< NlpRunOptions::steep_barrier_decrease for every run

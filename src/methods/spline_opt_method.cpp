@@ -295,10 +295,15 @@ std::optional<WarmSpline> refined(const Problem& problem, const KnotLayout& coar
   return WarmSpline{spline, std::move(*checked)};
 }
 
+// The runs of spline-opt's NLP (docs/spline-opt.md, "Two runs"): the conservative one, the same keeping a stall at
+// Ipopt's acceptable level as its answer, and the exact one.
+enum class SplineRun { conservative, conservative_keeping_a_stall, exact };
+
 // One NLP run on `layout` from `warm`, with the exact speed bound on `exact_pieces` (docs/spline-opt.md); the
-// exact run (`exact_run`) with its own options below.
+// exact run with its own options below.
 MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, WarmSpline warm,
-                              const std::vector<char>& exact_pieces, const SolveOptions& options, bool exact_run = false) {
+                              const std::vector<char>& exact_pieces, const SolveOptions& options, SplineRun kind) {
+  const bool exact_run = kind == SplineRun::exact;
   const KnotSpline warm_spline = warm.spline;
   const double time_unit = warm.checked.duration / layout.piece_count();
   const double minimum_piece =
@@ -317,6 +322,7 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // An unpivoted run that stalls within ten times the tolerance is its answer, without MUMPS' rerun
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
+    parts.keep_acceptable_stall = kind == SplineRun::conservative_keeping_a_stall;
     parts.constant_jacobian_regularization = exact_run;
     // Ipopt takes its search directions without the KKT residuals: 20 % of a 10-waypoint solve's instructions, the
     // same answers to 1e-9 on the walks and the bundled sets (docs/performance.md, "Session 12").
@@ -344,6 +350,59 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
   }, options);
 }
 
+// The conservative run and, where its bound is loose at the optimum, the exact run from there (docs/spline-opt.md,
+// "Two runs"). With `keep_a_stall`, a conservative run that Ipopt ends at its acceptable level is not continued by
+// MUMPS when the exact run follows: its point only starts that run, and from it the answers came out shorter and
+// in fewer iterations (docs/performance.md, "Session 16"). Where no exact run follows from such a point, or that
+// run does not deliver, the runs go again without the stall kept, so that the answer is the usual one.
+MethodOutcome conservative_then_exact(const Problem& problem, const KnotLayout& layout, const WarmSpline& warm,
+                                      const SolveOptions& options, bool keep_a_stall) {
+  const std::vector<char> none(static_cast<std::size_t>(problem.joint_count() * layout.piece_count()), 0);
+  MethodOutcome conservative = solve_on_layout(
+      problem, layout, warm, none, options, keep_a_stall ? SplineRun::conservative_keeping_a_stall : SplineRun::conservative);
+  const bool stall_kept = keep_a_stall && conservative.solver_at_acceptable_level;
+  const auto without_the_stall = [&] {
+    MethodOutcome again = conservative_then_exact(problem, layout, warm, options, false);
+    add_attempt_cost(again.nlp, conservative.nlp);
+    return again;
+  };
+  // Only a converged first run is refined: from a fallback (the closed-form start) the exact rows are no better
+  // placed than the conservative ones were.
+  if (conservative.termination != Termination::success) return stall_kept ? without_the_stall() : conservative;
+  std::string why;
+  std::optional<WarmSpline> start = refined(problem, layout, layout, conservative.trajectory, why);
+  if (!start) return stall_kept ? without_the_stall() : conservative;
+  const std::vector<char> loose = pieces_where_the_bound_is_loose(problem, start->spline);
+  if (std::find(loose.begin(), loose.end(), 1) == loose.end()) return stall_kept ? without_the_stall() : conservative;
+  SolveOptions exact_options = options;
+  exact_options.warm_start = true;
+  exact_options.measure_cold_start = false;
+  exact_options.max_iterations = std::min(options.max_iterations, kExactRefinementIterations);
+  // The exact run's zero pivots get a constraint regularization that does not vanish with the barrier parameter:
+  // fewer iterations on the walks (its stall at 1,000 waypoints gone), durations within 1e-9 on the bundled sets
+  // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers. Its conservative
+  // pieces go without their midpoint rows (solve_on_layout).
+  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options, SplineRun::exact);
+  if (exact.termination != Termination::success) {
+    if (stall_kept) {
+      add_attempt_cost(conservative.nlp, exact.nlp);
+      return without_the_stall();
+    }
+    // The exact run did not converge: its answer is the conservative optimum or a shorter checked point.
+    exact.termination = Termination::success;
+    exact.status = conservative.status;
+  }
+  const NlpStatistics& first = conservative.nlp;
+  NlpStatistics& both = exact.nlp;
+  both.iterations += first.iterations;
+  if (first.warm_iterations >= 0) both.warm_iterations = first.warm_iterations + std::max(0, both.warm_iterations);
+  if (first.warm_solve_time_ms >= 0) both.warm_solve_time_ms = first.warm_solve_time_ms + std::max(0.0, both.warm_solve_time_ms);
+  both.cold_iterations = first.cold_iterations;
+  both.cold_solve_time_ms = first.cold_solve_time_ms;
+  both.warm_start_duration = first.warm_start_duration;
+  return exact;
+}
+
 MethodOutcome spline_through_every_waypoint(const Problem& problem, const SolveOptions& options) {
   const KnotLayout layout = KnotLayout::classic(problem.segment_count(), options.spline_opt_extra_knots);
   std::string why;
@@ -359,41 +418,7 @@ MethodOutcome spline_through_every_waypoint(const Problem& problem, const SolveO
     warm = best_warm_start(problem, layout, options, why);
   }
   if (!warm) return method_failure("spline-opt: no feasible warm start: " + why);
-
-  // First the conservative speed bound: linear at the knots, well conditioned, its optimum feasible for the exact
-  // bound. Then, where that bound is loose at the optimum, the exact one from there; never longer (run_nlp_method).
-  const std::vector<char> none(static_cast<std::size_t>(problem.joint_count() * layout.piece_count()), 0);
-  MethodOutcome conservative = solve_on_layout(problem, layout, std::move(*warm), none, options);
-  // Only a converged first run is refined: from a fallback (the closed-form start) the exact rows are no better
-  // placed than the conservative ones were.
-  if (conservative.termination != Termination::success) return conservative;
-  std::optional<WarmSpline> start = refined(problem, layout, layout, conservative.trajectory, why);
-  if (!start) return conservative;
-  const std::vector<char> loose = pieces_where_the_bound_is_loose(problem, start->spline);
-  if (std::find(loose.begin(), loose.end(), 1) == loose.end()) return conservative;
-  SolveOptions exact_options = options;
-  exact_options.warm_start = true;
-  exact_options.measure_cold_start = false;
-  exact_options.max_iterations = std::min(options.max_iterations, kExactRefinementIterations);
-  // The exact run's zero pivots get a constraint regularization that does not vanish with the barrier parameter:
-  // fewer iterations on the walks (its stall at 1,000 waypoints gone), durations within 1e-9 on the bundled sets
-  // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers. Its conservative
-  // pieces go without their midpoint rows (solve_on_layout).
-  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options, true);
-  if (exact.termination != Termination::success) {
-    // The exact run did not converge: its answer is the conservative optimum or a shorter checked point.
-    exact.termination = Termination::success;
-    exact.status = conservative.status;
-  }
-  const NlpStatistics& first = conservative.nlp;
-  NlpStatistics& both = exact.nlp;
-  both.iterations += first.iterations;
-  if (first.warm_iterations >= 0) both.warm_iterations = first.warm_iterations + std::max(0, both.warm_iterations);
-  if (first.warm_solve_time_ms >= 0) both.warm_solve_time_ms = first.warm_solve_time_ms + std::max(0.0, both.warm_solve_time_ms);
-  both.cold_iterations = first.cold_iterations;
-  both.cold_solve_time_ms = first.cold_solve_time_ms;
-  both.warm_start_duration = first.warm_start_duration;
-  return exact;
+  return conservative_then_exact(problem, layout, *warm, options, true);
 }
 
 }  // namespace

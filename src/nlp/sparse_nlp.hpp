@@ -63,6 +63,10 @@ struct NlpRunOptions {
   /// and MUMPS does not run again. Such a stall is the unpivoted factor's lost last digits (a wrong inertia, so
   /// Ipopt regularizes, docs/performance.md); set only where measured to give the same answers to 1e-9.
   bool accept_unpivoted_stall = false;
+  /// With accept_unpivoted_stall: a SuiteSparse run that Ipopt ends at its acceptable level (1e-6 for 15 iterations)
+  /// is the answer as it stands, without MUMPS' continuation from it or rerun (spline-opt's conservative run, whose
+  /// point only starts the exact run; docs/spline-opt.md, "Two runs").
+  bool keep_acceptable_stall = false;
   /// With unpivoted_kkt_factorization: when a SuiteSparse run's KKT matrix is singular (a zero pivot of the
   /// unpivoted factorization), Ipopt's regularization of its constraint block (delta_c) stays at 1e-8 instead of
   /// shrinking with the barrier parameter (1e-8 mu^0.25, 1.8e-11 at the final mu): Ipopt's option
@@ -86,6 +90,7 @@ struct NlpRunOptions {
 struct NlpRun {
   bool converged = false;        ///< the solver reports a (locally) optimal point
   std::string status;            ///< the solver's own name for how it ended, e.g. "Maximum_Iterations_Exceeded"
+  bool at_acceptable_level = false;  ///< it ended at the solver's acceptable level (Ipopt's acceptable_tol), not its tolerance
   int iterations = 0;            ///< solver iterations (NLopt: objective evaluations)
   double solve_time_ms = 0.0;    ///< [ms] wall clock
   std::vector<double> solution;  ///< final point, in the NLP's scaled variables

@@ -357,6 +357,7 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
     run.status = "Ipopt_Error_" + std::to_string(static_cast<int>(returned));
   } else {
     run.status = solver_return_name(tnlp->status());
+    run.at_acceptable_level = tnlp->status() == Ipopt::STOP_AT_ACCEPTABLE_POINT;
   }
   // An acceptable point (Ipopt's acceptable_tol, 1e-6, met for 15 iterations in a row, but not tol) counts as
   // converged: the driver checks its feasibility and the exact check its trajectory (methods/nlp_method.hpp).
@@ -392,9 +393,9 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
       Clock::now() >= deadline)
     return first;
+  if (first.at_acceptable_level && options.accept_unpivoted_stall && options.keep_acceptable_stall) return first;
   int iterations = first.iterations;
-  if (options.accept_unpivoted_stall && first.status == solver_return_name(Ipopt::STOP_AT_ACCEPTABLE_POINT) &&
-      !stalled_multipliers.constraints.empty()) {
+  if (options.accept_unpivoted_stall && first.at_acceptable_level && !stalled_multipliers.constraints.empty()) {
     NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::mumps, &stalled_multipliers);
     iterations += continued.iterations;
     if (continued.status == solver_return_name(Ipopt::SUCCESS) || Clock::now() >= deadline) {
