@@ -601,10 +601,10 @@ TEST(SplineOpt, AKeptStallStartsTheExactRunAndShortensTheAnswer) {
   EXPECT_LT(kept.trajectory.duration(), continued.trajectory.duration() * (1.0 - 1e-4));
 }
 
-// Where a kept stall's point has no loose piece (nothing for the exact run to do), the conservative run goes again
-// without keeping it, continued by MUMPS as before: bundled problem random-0121, the answer of the runs that keep no
-// stall, bit for bit.
-TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsRunAgainAsBefore) {
+// Where a kept stall's point has no loose piece (nothing for the exact run to do), MUMPS continues the stalled run as
+// it did before the stall was kept (NlpRun::resume_stall): bundled problem random-0121, the answer and the iterations
+// of the runs that keep no stall, bit for bit, and no exact run.
+TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsContinuedAsBefore) {
   const Problem problem = load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" /
                                             "random-0121.json").problem;
   const RecordingBackend recording;
@@ -617,14 +617,12 @@ TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsRunAgainAsBefore) {
   const SolveResult continued = solve(problem, "spline-opt", options);
   ASSERT_EQ(continued.termination, Termination::success) << continued.status;
   EXPECT_EQ(kept.trajectory.duration(), continued.trajectory.duration());
+  EXPECT_EQ(kept.nlp.iterations, continued.nlp.iterations);
   const std::vector<NlpRunOptions> runs = recording.options();
   const std::vector<std::string> statuses = recording.statuses();
-  ASSERT_GE(runs.size(), 2u);
+  ASSERT_EQ(runs.size(), 1u);  // the conservative run only: resumed inside the back-end, no exact run
   EXPECT_TRUE(runs[0].keep_acceptable_stall);
   EXPECT_EQ(statuses[0], "Solved_To_Acceptable_Level") << "no stall: the test no longer exercises a kept one";
-  EXPECT_FALSE(runs[1].keep_acceptable_stall);
-  EXPECT_FALSE(runs[1].constant_jacobian_regularization);  // the conservative run again, not the exact one
-  EXPECT_GT(kept.nlp.iterations, continued.nlp.iterations);  // both attempts' cost is reported
 }
 
 TEST(SplineOpt, NloptAgreesAndColdStartsAreReported) {

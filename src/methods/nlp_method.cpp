@@ -77,28 +77,16 @@ std::string infeasibility(const SparseNlp& nlp, std::span<const double> x) {
 struct GuardedRun {
   NlpRun run;
   std::string distrust;
+  std::chrono::steady_clock::time_point started;  ///< when the run began
 };
 
-GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, const std::vector<double>& start,
-                      bool warm_start, bool near_optimal_start, const SolveOptions& options) {
-  const SparseNlp& nlp = *parts.nlp;
-  NlpRunOptions run_options;
-  run_options.warm_start = warm_start;
-  run_options.near_optimal_start = warm_start && near_optimal_start;
-  run_options.adaptive_barrier = parts.adaptive_barrier;
-  run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
-  run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
-  run_options.keep_acceptable_stall = parts.keep_acceptable_stall;
-  run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
-  run_options.fast_step_computation = parts.fast_step_computation;
-  run_options.steep_barrier_decrease = parts.steep_barrier_decrease;
-  run_options.bound_multiplier_step_for_constraints = parts.bound_multiplier_step_for_constraints;
-  run_options.max_iterations = options.max_iterations;
-  run_options.max_solve_time = options.max_solve_time;
+// `solve()`'s run under the driver's guards, for an NLP run that began at `started`.
+GuardedRun guarded_run(const SparseNlp& nlp, const SolveOptions& options, std::chrono::steady_clock::time_point started,
+                       const std::function<NlpRun()>& solve) {
   GuardedRun guarded;
-  const auto started = std::chrono::steady_clock::now();
+  guarded.started = started;
   try {
-    guarded.run = backend.solve(nlp, start, run_options);
+    guarded.run = solve();
   } catch (const std::exception& error) {
     guarded.distrust = std::string("threw: ") + error.what();
     return guarded;
@@ -125,6 +113,25 @@ GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, co
       guarded.distrust = "claimed convergence at an infeasible point: " + off;
   if (!guarded.distrust.empty()) run.converged = false;
   return guarded;
+}
+
+GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, const std::vector<double>& start,
+                      bool warm_start, bool near_optimal_start, const SolveOptions& options) {
+  const SparseNlp& nlp = *parts.nlp;
+  NlpRunOptions run_options;
+  run_options.warm_start = warm_start;
+  run_options.near_optimal_start = warm_start && near_optimal_start;
+  run_options.adaptive_barrier = parts.adaptive_barrier;
+  run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
+  run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
+  run_options.keep_acceptable_stall = parts.keep_acceptable_stall;
+  run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
+  run_options.fast_step_computation = parts.fast_step_computation;
+  run_options.steep_barrier_decrease = parts.steep_barrier_decrease;
+  run_options.bound_multiplier_step_for_constraints = parts.bound_multiplier_step_for_constraints;
+  run_options.max_iterations = options.max_iterations;
+  run_options.max_solve_time = options.max_solve_time;
+  return guarded_run(nlp, options, std::chrono::steady_clock::now(), [&] { return backend.solve(nlp, start, run_options); });
 }
 
 MethodOutcome outcome_of(Termination termination, std::string status, CheckedTrajectory&& answer,
@@ -218,6 +225,13 @@ MethodOutcome run_nlp_method(CheckedTrajectory warm, const std::function<NlpMeth
   const bool automatic = options.nlp_backend == nullptr && options.nlp_solver == NlpSolver::automatic;
   GuardedRun guarded = run_solver(*backend, parts, start, options.warm_start, near_optimal, options);
   std::optional<CheckedTrajectory> solved = checked_point(guarded.run);
+  // A stall kept as the answer (NlpRunOptions::keep_acceptable_stall) that does not serve the method goes on as the
+  // run would have gone without keeping it.
+  if (guarded.run.resume_stall && !(solved && parts.stall_serves && parts.stall_serves(*solved))) {
+    const std::function<NlpRun()> resume = std::move(guarded.run.resume_stall);
+    guarded = guarded_run(*parts.nlp, options, guarded.started, resume);
+    solved = checked_point(guarded.run);
+  }
   double solve_time_ms = guarded.run.solve_time_ms;
   const bool slsqp_ran = backend == &nlopt_backend();
   // max_solve_time bounds all runs of NlpSolver::automatic together: each gets what the ones before left.

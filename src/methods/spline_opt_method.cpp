@@ -323,6 +323,14 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
     parts.keep_acceptable_stall = kind == SplineRun::conservative_keeping_a_stall;
+    // A stall serves only as the exact run's start: where its point has no loose piece, MUMPS continues it.
+    parts.stall_serves = [&problem, &layout](const CheckedTrajectory& point) {
+      std::string why;
+      const std::optional<WarmSpline> start = refined(problem, layout, layout, point.trajectory, why);
+      if (!start) return false;
+      const std::vector<char> loose = pieces_where_the_bound_is_loose(problem, start->spline);
+      return std::find(loose.begin(), loose.end(), 1) != loose.end();
+    };
     parts.constant_jacobian_regularization = exact_run;
     // Ipopt takes its search directions without the KKT residuals: 20 % of a 10-waypoint solve's instructions, the
     // same answers to 1e-9 on the walks and the bundled sets (docs/performance.md, "Session 12").
@@ -353,8 +361,9 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
 // The conservative run and, where its bound is loose at the optimum, the exact run from there (docs/spline-opt.md,
 // "Two runs"). With `keep_a_stall`, a conservative run that Ipopt ends at its acceptable level is not continued by
 // MUMPS when the exact run follows: its point only starts that run, and from it the answers came out shorter and
-// in fewer iterations (docs/performance.md, "Session 16"). Where no exact run follows from such a point, or that
-// run does not deliver, the runs go again without the stall kept, so that the answer is the usual one.
+// in fewer iterations (docs/performance.md, "Session 16"). Where the stalled point has no loose piece, MUMPS
+// continues the run as before (solve_on_layout); where the exact run from it does not deliver, both runs go again
+// without the stall kept, so that the answer is the usual one.
 MethodOutcome conservative_then_exact(const Problem& problem, const KnotLayout& layout, const WarmSpline& warm,
                                       const SolveOptions& options, bool keep_a_stall) {
   const std::vector<char> none(static_cast<std::size_t>(problem.joint_count() * layout.piece_count()), 0);

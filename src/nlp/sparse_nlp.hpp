@@ -4,6 +4,7 @@
 // first and second derivatives. A solver adapter (nlp/ipopt/, nlp/nlopt/) implements NlpBackend: it solves
 // any SparseNlp and is the only code that sees a solver's headers.
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -64,8 +65,8 @@ struct NlpRunOptions {
   /// Ipopt regularizes, docs/performance.md); set only where measured to give the same answers to 1e-9.
   bool accept_unpivoted_stall = false;
   /// With accept_unpivoted_stall: a SuiteSparse run that Ipopt ends at its acceptable level (1e-6 for 15 iterations)
-  /// is the answer as it stands, without MUMPS' continuation from it or rerun (spline-opt's conservative run, whose
-  /// point only starts the exact run; docs/spline-opt.md, "Two runs").
+  /// is returned as it stands, and MUMPS' continuation from it (or rerun) waits in NlpRun::resume_stall
+  /// (spline-opt's conservative run, whose point may only start the exact run; docs/spline-opt.md, "Two runs").
   bool keep_acceptable_stall = false;
   /// With unpivoted_kkt_factorization: when a SuiteSparse run's KKT matrix is singular (a zero pivot of the
   /// unpivoted factorization), Ipopt's regularization of its constraint block (delta_c) stays at 1e-8 instead of
@@ -91,6 +92,10 @@ struct NlpRun {
   bool converged = false;        ///< the solver reports a (locally) optimal point
   std::string status;            ///< the solver's own name for how it ended, e.g. "Maximum_Iterations_Exceeded"
   bool at_acceptable_level = false;  ///< it ended at the solver's acceptable level (Ipopt's acceptable_tol), not its tolerance
+  /// A run kept at its stall (NlpRunOptions::keep_acceptable_stall): the rest of the run as it would have gone
+  /// without keeping it, with every iteration and the time from the start; empty otherwise. Call it while the NLP
+  /// lives, at most once.
+  std::function<NlpRun()> resume_stall;
   int iterations = 0;            ///< solver iterations (NLopt: objective evaluations)
   double solve_time_ms = 0.0;    ///< [ms] wall clock
   std::vector<double> solution;  ///< final point, in the NLP's scaled variables

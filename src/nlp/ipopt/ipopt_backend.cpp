@@ -376,27 +376,15 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
 // from its point and multipliers (a few iterations where the retry took 24-54 on the spline-opt walks), and the
 // retry runs only if that does not reach Ipopt's tolerance. The run returned is the last one, with all runs'
 // iterations and time.
-NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
-  const auto started = Clock::now();
-  const auto deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_solve_time));
-  std::lock_guard<std::mutex> lock(ipopt_mutex());
-  const IpoptCpuClockPause no_cpu_clock;  // ipopt_cpu_clock.hpp: about 85 system calls per iteration saved
-  if (!options.unpivoted_kkt_factorization || options.derivative_test)
-    return run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
-  const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
-  Multipliers stalled_multipliers;
-  const NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl, nullptr,
-                                 options.accept_unpivoted_stall ? &stalled_multipliers : nullptr);
-  // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above,
-  // not kept; a run stopped near the tolerance (accept_unpivoted_stall) is.
-  const bool stalled_near_tolerance = first.status == kStoppedNearTolerance;
-  if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
-      Clock::now() >= deadline)
-    return first;
-  if (first.at_acceptable_level && options.accept_unpivoted_stall && options.keep_acceptable_stall) return first;
+// What follows a stalled unpivoted run `first` (solve_with_ipopt): MUMPS' continuation from its point and
+// `multipliers` with accept_unpivoted_stall, and MUMPS' run from `start` if that does not reach Ipopt's tolerance.
+// The caller holds ipopt_mutex().
+NlpRun after_the_stall(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options,
+                       Clock::time_point started, Clock::time_point deadline, const NlpRun& first,
+                       const Multipliers& multipliers) {
   int iterations = first.iterations;
-  if (options.accept_unpivoted_stall && first.at_acceptable_level && !stalled_multipliers.constraints.empty()) {
-    NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::mumps, &stalled_multipliers);
+  if (options.accept_unpivoted_stall && first.at_acceptable_level && !multipliers.constraints.empty()) {
+    NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::mumps, &multipliers);
     iterations += continued.iterations;
     if (continued.status == solver_return_name(Ipopt::SUCCESS) || Clock::now() >= deadline) {
       continued.iterations = iterations;
@@ -408,6 +396,36 @@ NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, con
   retry.iterations += iterations;
   retry.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
   return retry;
+}
+
+NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
+  const auto started = Clock::now();
+  const auto deadline = started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_solve_time));
+  std::lock_guard<std::mutex> lock(ipopt_mutex());
+  const IpoptCpuClockPause no_cpu_clock;  // ipopt_cpu_clock.hpp: about 85 system calls per iteration saved
+  if (!options.unpivoted_kkt_factorization || options.derivative_test)
+    return run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
+  const KktConstraintRowsHint constraint_rows(nlp.constraint_count());
+  Multipliers stalled_multipliers;
+  NlpRun first = run_ipopt(nlp, start, options, deadline, KktSolver::suitesparse_ldl, nullptr,
+                           options.accept_unpivoted_stall ? &stalled_multipliers : nullptr);
+  // Ipopt's own tolerance met: an acceptable point (which counts as converged) is the stall described above,
+  // not kept; a run stopped near the tolerance (accept_unpivoted_stall) is.
+  const bool stalled_near_tolerance = first.status == kStoppedNearTolerance;
+  if ((first.converged && (first.status == solver_return_name(Ipopt::SUCCESS) || stalled_near_tolerance)) ||
+      Clock::now() >= deadline)
+    return first;
+  if (first.at_acceptable_level && options.accept_unpivoted_stall && options.keep_acceptable_stall) {
+    first.resume_stall = [&nlp, start = std::vector<double>(start.begin(), start.end()), options, started, deadline,
+                          stalled = first, multipliers = std::move(stalled_multipliers)] {
+      std::lock_guard<std::mutex> resumed_lock(ipopt_mutex());
+      const IpoptCpuClockPause resumed_no_cpu_clock;
+      const KktConstraintRowsHint resumed_constraint_rows(nlp.constraint_count());
+      return after_the_stall(nlp, start, options, started, deadline, stalled, multipliers);
+    };
+    return first;
+  }
+  return after_the_stall(nlp, start, options, started, deadline, first, stalled_multipliers);
 }
 
 class IpoptBackend final : public NlpBackend {
