@@ -125,6 +125,7 @@ GuardedRun run_solver(const NlpBackend& backend, const NlpMethodParts& parts, co
   run_options.unpivoted_kkt_factorization = parts.unpivoted_kkt_factorization;
   run_options.accept_unpivoted_stall = parts.accept_unpivoted_stall;
   run_options.keep_acceptable_stall = parts.keep_acceptable_stall;
+  run_options.rerun_with_mumps = parts.rerun_with_mumps;
   run_options.constant_jacobian_regularization = parts.constant_jacobian_regularization;
   run_options.fast_step_computation = parts.fast_step_computation;
   run_options.steep_barrier_decrease = parts.steep_barrier_decrease;

@@ -60,6 +60,7 @@ struct NlpMethodParts {
   bool unpivoted_kkt_factorization = false;  ///< NlpRunOptions::unpivoted_kkt_factorization for every run
   bool accept_unpivoted_stall = false;       ///< NlpRunOptions::accept_unpivoted_stall for every run
   bool keep_acceptable_stall = false;        ///< NlpRunOptions::keep_acceptable_stall for every run
+  bool rerun_with_mumps = true;              ///< NlpRunOptions::rerun_with_mumps for every run
   /// With keep_acceptable_stall: whether a stall's point (checked) serves the method as it is. When it does not, or
   /// fails the checks, the run goes on as it would have without keeping the stall (NlpRun::resume_stall).
   std::function<bool(const CheckedTrajectory& point)> stall_serves;

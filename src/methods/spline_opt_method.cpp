@@ -296,14 +296,15 @@ std::optional<WarmSpline> refined(const Problem& problem, const KnotLayout& coar
 }
 
 // The runs of spline-opt's NLP (docs/spline-opt.md, "Two runs"): the conservative one, the same keeping a stall at
-// Ipopt's acceptable level as its answer, and the exact one.
-enum class SplineRun { conservative, conservative_keeping_a_stall, exact };
+// Ipopt's acceptable level as its answer, the exact one, and the exact one from a kept stall, which is not rerun by
+// MUMPS when it fails (both runs go again instead).
+enum class SplineRun { conservative, conservative_keeping_a_stall, exact, exact_from_a_kept_stall };
 
 // One NLP run on `layout` from `warm`, with the exact speed bound on `exact_pieces` (docs/spline-opt.md); the
 // exact run with its own options below.
 MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, WarmSpline warm,
                               const std::vector<char>& exact_pieces, const SolveOptions& options, SplineRun kind) {
-  const bool exact_run = kind == SplineRun::exact;
+  const bool exact_run = kind == SplineRun::exact || kind == SplineRun::exact_from_a_kept_stall;
   const KnotSpline warm_spline = warm.spline;
   const double time_unit = warm.checked.duration / layout.piece_count();
   const double minimum_piece =
@@ -323,6 +324,7 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     // (docs/spline-opt.md: measured on the bundled sets, durations within 1e-9 of the reruns').
     parts.accept_unpivoted_stall = true;
     parts.keep_acceptable_stall = kind == SplineRun::conservative_keeping_a_stall;
+    parts.rerun_with_mumps = kind != SplineRun::exact_from_a_kept_stall;
     // A stall serves only as the exact run's start: where its point has no loose piece, MUMPS continues it.
     parts.stall_serves = [&problem, &layout](const CheckedTrajectory& point) {
       std::string why;
@@ -391,7 +393,8 @@ MethodOutcome conservative_then_exact(const Problem& problem, const KnotLayout& 
   // fewer iterations on the walks (its stall at 1,000 waypoints gone), durations within 1e-9 on the bundled sets
   // (docs/performance.md, Session 8). Not the conservative run: there it lengthened some answers. Its conservative
   // pieces go without their midpoint rows (solve_on_layout).
-  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options, SplineRun::exact);
+  MethodOutcome exact = solve_on_layout(problem, layout, std::move(*start), loose, exact_options,
+                                        stall_kept ? SplineRun::exact_from_a_kept_stall : SplineRun::exact);
   if (exact.termination != Termination::success) {
     if (stall_kept) {
       add_attempt_cost(conservative.nlp, exact.nlp);

@@ -68,6 +68,10 @@ struct NlpRunOptions {
   /// is returned as it stands, and MUMPS' continuation from it (or rerun) waits in NlpRun::resume_stall
   /// (spline-opt's conservative run, whose point may only start the exact run; docs/spline-opt.md, "Two runs").
   bool keep_acceptable_stall = false;
+  /// With unpivoted_kkt_factorization: a SuiteSparse run that ends without converging (and not at a stall that MUMPS
+  /// continues) is run again with MUMPS from the start. Off where the caller has a better next step than that rerun
+  /// (spline-opt's exact run from a kept stall: at 10,000 waypoints MUMPS' rerun took 260 s).
+  bool rerun_with_mumps = true;
   /// With unpivoted_kkt_factorization: when a SuiteSparse run's KKT matrix is singular (a zero pivot of the
   /// unpivoted factorization), Ipopt's regularization of its constraint block (delta_c) stays at 1e-8 instead of
   /// shrinking with the barrier parameter (1e-8 mu^0.25, 1.8e-11 at the final mu): Ipopt's option

@@ -392,6 +392,12 @@ NlpRun after_the_stall(const SparseNlp& nlp, std::span<const double> start, cons
       return continued;
     }
   }
+  if (!options.rerun_with_mumps) {
+    NlpRun unconverged = first;
+    unconverged.iterations = iterations;
+    unconverged.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+    return unconverged;
+  }
   NlpRun retry = run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
   retry.iterations += iterations;
   retry.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
