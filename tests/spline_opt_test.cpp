@@ -516,25 +516,24 @@ class StallNotKeptBackend final : public NlpBackend {
   }
 };
 
+// spline-opt on `problem` through `backend`; an answer that is not the method's own fails the test.
+SolveResult spline_opt_through(const Problem& problem, const NlpBackend& backend) {
+  SolveOptions options;
+  options.nlp_backend = &backend;
+  SolveResult result = solve(problem, "spline-opt", options);
+  EXPECT_EQ(result.termination, Termination::success) << result.status;
+  return result;
+}
+
 // With accept_unpivoted_stall, an unpivoted run stalled at Ipopt's acceptable level is continued by MUMPS from its
 // point and multipliers instead of rerun from the start: on the 100-waypoint walk of seed 1 both of spline-opt's runs
 // stall there when the conservative run keeps no stall (docs/spline-opt.md); fewer iterations, and MUMPS' own answer
 // to 1e-9 relative.
 TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
   const Problem problem = bench::arm_walk(100, 1);
-  SolveOptions options;
-  const StallNotKeptBackend continuing;
-  options.nlp_backend = &continuing;
-  const SolveResult continued = solve(problem, "spline-opt", options);
-  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
-  const NoStallAcceptanceBackend rerun_from_start;
-  options.nlp_backend = &rerun_from_start;
-  const SolveResult rerun = solve(problem, "spline-opt", options);
-  ASSERT_EQ(rerun.termination, Termination::success) << rerun.status;
-  const MumpsOnlyBackend mumps_only;
-  options.nlp_backend = &mumps_only;
-  const SolveResult mumps = solve(problem, "spline-opt", options);
-  ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
+  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult rerun = spline_opt_through(problem, NoStallAcceptanceBackend{});
+  const SolveResult mumps = spline_opt_through(problem, MumpsOnlyBackend{});
   EXPECT_LT(continued.nlp.iterations, rerun.nlp.iterations) << "no run was continued: the test no longer exercises it";
   EXPECT_NEAR(continued.trajectory.duration(), rerun.trajectory.duration(), 1e-9 * rerun.trajectory.duration());
   EXPECT_NEAR(continued.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
@@ -560,19 +559,9 @@ class ShrinkingJacobianRegularizationBackend final : public NlpBackend {
 // answer to 1e-9 relative.
 TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStalls) {
   const Problem problem = bench::arm_walk(100, 1);
-  SolveOptions options;
-  const StallNotKeptBackend constant_backend;
-  options.nlp_backend = &constant_backend;
-  const SolveResult constant = solve(problem, "spline-opt", options);
-  ASSERT_EQ(constant.termination, Termination::success) << constant.status;
-  const ShrinkingJacobianRegularizationBackend shrinking_backend;
-  options.nlp_backend = &shrinking_backend;
-  const SolveResult shrinking = solve(problem, "spline-opt", options);
-  ASSERT_EQ(shrinking.termination, Termination::success) << shrinking.status;
-  const MumpsOnlyBackend mumps_only;
-  options.nlp_backend = &mumps_only;
-  const SolveResult mumps = solve(problem, "spline-opt", options);
-  ASSERT_EQ(mumps.termination, Termination::success) << mumps.status;
+  const SolveResult constant = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult shrinking = spline_opt_through(problem, ShrinkingJacobianRegularizationBackend{});
+  const SolveResult mumps = spline_opt_through(problem, MumpsOnlyBackend{});
   EXPECT_LT(constant.nlp.iterations, shrinking.nlp.iterations);
   EXPECT_NEAR(constant.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
 }
@@ -584,14 +573,8 @@ TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStall
 TEST(SplineOpt, AKeptStallStartsTheExactRunAndShortensTheAnswer) {
   const Problem problem = bench::arm_walk(100, 1);
   const RecordingBackend recording;
-  SolveOptions options;
-  options.nlp_backend = &recording;
-  const SolveResult kept = solve(problem, "spline-opt", options);
-  ASSERT_EQ(kept.termination, Termination::success) << kept.status;
-  const StallNotKeptBackend continuing;
-  options.nlp_backend = &continuing;
-  const SolveResult continued = solve(problem, "spline-opt", options);
-  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
+  const SolveResult kept = spline_opt_through(problem, recording);
+  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
   const std::vector<NlpRunOptions> runs = recording.options();
   const std::vector<std::string> statuses = recording.statuses();
   ASSERT_EQ(runs.size(), 2u);  // the conservative run, its stall kept, and the exact run
@@ -608,14 +591,8 @@ TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsContinuedAsBefore) {
   const Problem problem = load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" /
                                             "random-0121.json").problem;
   const RecordingBackend recording;
-  SolveOptions options;
-  options.nlp_backend = &recording;
-  const SolveResult kept = solve(problem, "spline-opt", options);
-  ASSERT_EQ(kept.termination, Termination::success) << kept.status;
-  const StallNotKeptBackend continuing;
-  options.nlp_backend = &continuing;
-  const SolveResult continued = solve(problem, "spline-opt", options);
-  ASSERT_EQ(continued.termination, Termination::success) << continued.status;
+  const SolveResult kept = spline_opt_through(problem, recording);
+  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
   EXPECT_EQ(kept.trajectory.duration(), continued.trajectory.duration());
   EXPECT_EQ(kept.nlp.iterations, continued.nlp.iterations);
   const std::vector<NlpRunOptions> runs = recording.options();

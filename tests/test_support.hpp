@@ -25,6 +25,22 @@ inline constexpr double kLimitRatioSlack = 1e-9;
 /// Allowed rounding on positions and times in known-solution tests.
 inline constexpr double kExact = 1e-12;
 
+/// The solve fuzzer's input of session 15 (fuzz/regressions/solve/finding-trapezoid-stop-dropped-ramps-on-1.7e10-s-
+/// segment): 1.5e-5-s ramps to joint 2's 1.5e-5 rad/s limit on segments of 1.7e10 s, with ramps of 5.8e-11 s and
+/// 1.7e-49 s on the other joints.
+inline Problem fuzz_problem_with_short_ramps_on_very_long_segments() {
+  Problem problem;
+  problem.name = "fuzz-finding-dropped-ramps";
+  problem.waypoints.resize(3, 4);
+  problem.waypoints << 0.0, 1.0, 1.00000000001, 2.000001907348633,  //
+      0.0, 1.0, 2.938735888003363e-39, 0.0,                         //
+      0.0, 1.0, -262144.0, 3.051757823158141e-05;
+  problem.limits.velocity = Eigen::Vector3d(1.0, 1.0, 1.52587890625e-05);
+  problem.limits.acceleration = Eigen::Vector3d(1.0000000000142675, 1.0, 1.0);
+  problem.tolerance = 0.001;
+  return problem;
+}
+
 /// A rest-to-rest problem from waypoints given as rows (one row per waypoint).
 inline Problem make_problem(const std::vector<std::vector<double>>& waypoint_rows, const std::vector<double>& velocity_limits,
                             const std::vector<double>& acceleration_limits, double tolerance = 0.0) {

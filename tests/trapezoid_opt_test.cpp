@@ -447,15 +447,7 @@ Problem with_near_repeated_waypoints(Problem problem, const std::vector<int>& af
 // The warm starts' segments dropped those ramps and stepped in velocity by 1.5e-5 rad/s, so every candidate failed
 // the check and trapezoid-opt answered "no feasible warm start".
 TEST(TrapezoidOpt, ShortRampsOnVeryLongSegmentsGiveAWarmStart) {
-  Problem problem;
-  problem.name = "fuzz-finding-dropped-ramps";
-  problem.waypoints.resize(3, 4);
-  problem.waypoints << 0.0, 1.0, 1.00000000001, 2.000001907348633,  //
-      0.0, 1.0, 2.938735888003363e-39, 0.0,                         //
-      0.0, 1.0, -262144.0, 3.051757823158141e-05;
-  problem.limits.velocity = Eigen::Vector3d(1.0, 1.0, 1.52587890625e-05);
-  problem.limits.acceleration = Eigen::Vector3d(1.0000000000142675, 1.0, 1.0);
-  problem.tolerance = 0.001;
+  const Problem problem = testing::fuzz_problem_with_short_ramps_on_very_long_segments();
   const SolveResult result = solve(problem, "trapezoid-opt");
   ASSERT_TRUE(result.is_usable()) << result.status;
   EXPECT_LE(result.check.max_velocity_jump, 1e-12);
