@@ -326,13 +326,14 @@ MethodOutcome solve_on_layout(const Problem& problem, const KnotLayout& layout, 
     parts.keep_acceptable_stall = kind == SplineRun::conservative_keeping_a_stall;
     parts.rerun_with_mumps = kind != SplineRun::exact_from_a_kept_stall;
     // A stall serves only as the exact run's start: where its point has no loose piece, MUMPS continues it.
-    parts.stall_serves = [&problem, &layout](const CheckedTrajectory& point) {
-      std::string why;
-      const std::optional<WarmSpline> start = refined(problem, layout, layout, point.trajectory, why);
-      if (!start) return false;
-      const std::vector<char> loose = pieces_where_the_bound_is_loose(problem, start->spline);
-      return std::find(loose.begin(), loose.end(), 1) != loose.end();
-    };
+    if (parts.keep_acceptable_stall)
+      parts.stall_serves = [&problem, &layout](const CheckedTrajectory& point) {
+        std::string why;
+        const std::optional<WarmSpline> start = refined(problem, layout, layout, point.trajectory, why);
+        if (!start) return false;
+        const std::vector<char> loose = pieces_where_the_bound_is_loose(problem, start->spline);
+        return std::find(loose.begin(), loose.end(), 1) != loose.end();
+      };
     parts.constant_jacobian_regularization = exact_run;
     // Ipopt takes its search directions without the KKT residuals: 20 % of a 10-waypoint solve's instructions, the
     // same answers to 1e-9 on the walks and the bundled sets (docs/performance.md, "Session 12").
