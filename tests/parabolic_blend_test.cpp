@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -123,6 +124,26 @@ TEST(ParabolicBlend, ConstantSpeedsStopWhereTheToleranceWouldMakeThemCrawl) {
   const double lambda = 1.1 / 2000.0;
   const Problem slow = make_problem({{0, 0}, {1, 0}, {1, 1}}, {1, 1}, {1, 1}, lambda * lambda * std::sqrt(2.0) / 8.0);
   EXPECT_NEAR(parabolic_blend(slow, SegmentSpeeds::constant).duration, 2.0 / lambda + lambda, 1e-6 * 2.0 / lambda);
+}
+
+// The smallest tolerance a double holds (4.9e-324) on a corner whose cut at full speed, 4 rad/s into a square corner at
+// 1 rad/s^2, is 4 sqrt(2) * 4 / 8 = 2.8 rad: the quotient tolerance / cut underflows to 0. The constant law's speeds
+// then rounded to 0, a plan that never arrives, and blend failed with an internal error (the fuzz finding kept as
+// fuzz/regressions/solve/finding-blend-corner-speed-underflow-at-subnormal-tolerance: 1.3e9-rad segments at 4.2e-314).
+// Every variant stops at the corner: two rest-to-rest segments of 100 rad, 100 / 4 + 4 / 1 = 29 s each.
+TEST(ParabolicBlend, TheSmallestToleranceStopsAtTheCornerInsteadOfRoundingItsSpeedsToZero) {
+  const Problem problem =
+      make_problem({{0, 0}, {100, 0}, {100, 100}}, {4, 4}, {1, 1}, std::numeric_limits<double>::denorm_min());
+  for (const SegmentSpeeds speeds : {SegmentSpeeds::constant, SegmentSpeeds::ramped, SegmentSpeeds::forward_backward}) {
+    SCOPED_TRACE(static_cast<int>(speeds));
+    const ParabolicBlendSolution solution = parabolic_blend(problem, speeds);
+    EXPECT_EQ(plan_inconsistency(problem, solution.plan), "");
+    EXPECT_NEAR(solution.duration, 58.0, kDurationRounding);
+    expect_valid(solution.trajectory, problem);
+  }
+  const SolveResult method = solve(problem, "blend");
+  ASSERT_EQ(method.termination, Termination::success) << method.status;
+  EXPECT_NEAR(method.trajectory.duration(), 58.0, kDurationRounding);
 }
 
 // Ramped speeds on the same corner: each segment ramps 0 -> 1 -> lambda (§3 case 1: ramps (2 - lambda^2)/2 plus the

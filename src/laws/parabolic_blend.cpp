@@ -399,7 +399,7 @@ class ConstantSpeedSweep {
     };
     const double allowed = tolerance_ * (1.0 + kFitAllowance);
     if (const double equal_cut = cut_with_faster_at(slower); equal_cut > allowed) {
-      entry = exit = slower * std::sqrt(tolerance_ / equal_cut);
+      entry = exit = slower * scale_to_tolerance(equal_cut);
       return;
     }
     double fitting = slower, failing = std::max(entry, exit);
@@ -408,6 +408,14 @@ class ConstantSpeedSweep {
       (cut_with_faster_at(middle) <= allowed ? fitting : failing) = middle;
     }
     (entry_faster ? entry : exit) = fitting;
+  }
+
+  /// sqrt(tolerance / cut), the factor that brings a cut homogeneous of degree 2 in the speeds down to the tolerance.
+  /// Where the quotient would underflow (a tolerance near the smallest doubles), the two roots are taken apart: the
+  /// quotient rounded to 0 made the speeds 0, a plan that never arrives (finding of the solve fuzzer, session 17).
+  double scale_to_tolerance(double cut) const {
+    const double ratio = tolerance_ / cut;
+    return ratio >= std::numeric_limits<double>::min() ? std::sqrt(ratio) : std::sqrt(tolerance_) / std::sqrt(cut);
   }
 
   /// Lowers the speed of segment i's run by bisection to a speed at which segment i fits; false if it cannot.
