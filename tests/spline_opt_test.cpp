@@ -506,15 +506,10 @@ class NoStallAcceptanceBackend final : public NlpBackend {
 
 // The default adapter with NlpRunOptions::keep_acceptable_stall off: spline-opt's conservative run as it was before
 // it kept a stall, continued by MUMPS like every other stalled run.
-class StallNotKeptBackend final : public NlpBackend {
- public:
-  const char* name() const override { return "ipopt"; }
-  NlpRun solve(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) const override {
-    NlpRunOptions continued = options;
-    continued.keep_acceptable_stall = false;
-    return detail::ipopt_backend().solve(nlp, start, continued);
-  }
-};
+const OptionSettingBackend& stall_not_kept_backend() {
+  static const OptionSettingBackend backend(&NlpRunOptions::keep_acceptable_stall, false);
+  return backend;
+}
 
 // spline-opt on `problem` through `backend`; an answer that is not the method's own fails the test.
 SolveResult spline_opt_through(const Problem& problem, const NlpBackend& backend) {
@@ -531,7 +526,7 @@ SolveResult spline_opt_through(const Problem& problem, const NlpBackend& backend
 // to 1e-9 relative.
 TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
   const Problem problem = bench::arm_walk(100, 1);
-  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult continued = spline_opt_through(problem, stall_not_kept_backend());
   const SolveResult rerun = spline_opt_through(problem, NoStallAcceptanceBackend{});
   const SolveResult mumps = spline_opt_through(problem, MumpsOnlyBackend{});
   EXPECT_LT(continued.nlp.iterations, rerun.nlp.iterations) << "no run was continued: the test no longer exercises it";
@@ -559,7 +554,7 @@ class ShrinkingJacobianRegularizationBackend final : public NlpBackend {
 // answer to 1e-9 relative.
 TEST(SplineOpt, ConstantJacobianRegularizationConvergesWhereTheShrinkingOneStalls) {
   const Problem problem = bench::arm_walk(100, 1);
-  const SolveResult constant = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult constant = spline_opt_through(problem, stall_not_kept_backend());
   const SolveResult shrinking = spline_opt_through(problem, ShrinkingJacobianRegularizationBackend{});
   const SolveResult mumps = spline_opt_through(problem, MumpsOnlyBackend{});
   EXPECT_LT(constant.nlp.iterations, shrinking.nlp.iterations);
@@ -574,7 +569,7 @@ TEST(SplineOpt, AKeptStallStartsTheExactRunAndShortensTheAnswer) {
   const Problem problem = bench::arm_walk(100, 1);
   const RecordingBackend recording;
   const SolveResult kept = spline_opt_through(problem, recording);
-  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult continued = spline_opt_through(problem, stall_not_kept_backend());
   const std::vector<NlpRunOptions> runs = recording.options();
   const std::vector<std::string> statuses = recording.statuses();
   ASSERT_EQ(runs.size(), 2u);  // the conservative run, its stall kept, and the exact run
@@ -592,7 +587,7 @@ TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsContinuedAsBefore) {
                                             "random-0121.json").problem;
   const RecordingBackend recording;
   const SolveResult kept = spline_opt_through(problem, recording);
-  const SolveResult continued = spline_opt_through(problem, StallNotKeptBackend{});
+  const SolveResult continued = spline_opt_through(problem, stall_not_kept_backend());
   EXPECT_EQ(kept.trajectory.duration(), continued.trajectory.duration());
   EXPECT_EQ(kept.nlp.iterations, continued.nlp.iterations);
   const std::vector<NlpRunOptions> runs = recording.options();
