@@ -580,11 +580,11 @@ TEST(SplineOpt, AKeptStallStartsTheExactRunAndShortensTheAnswer) {
 }
 
 // Where a kept stall's point has no loose piece (nothing for the exact run to do), MUMPS continues the stalled run as
-// it did before the stall was kept (NlpRun::resume_stall): bundled problem random-0121, the answer and the iterations
-// of the runs that keep no stall, bit for bit, and no exact run.
+// it did before the stall was kept (NlpRun::resume_stall): bundled problem iiwa14-seam-follow, the answer and the
+// iterations of the runs that keep no stall, bit for bit, and no exact run.
 TEST(SplineOpt, AKeptStallWithoutAnExactRunToStartIsContinuedAsBefore) {
-  const Problem problem = load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "random" /
-                                            "random-0121.json").problem;
+  const Problem problem = load_problem_file(std::filesystem::path(TOPTRAJ_SOURCE_DIR) / "problems" / "robots" /
+                                            "iiwa14-seam-follow.json").problem;
   const RecordingBackend recording;
   const SolveResult kept = spline_opt_through(problem, recording);
   const SolveResult continued = spline_opt_through(problem, stall_not_kept_backend());

@@ -1,7 +1,7 @@
 #include "laws/knot_spline.hpp"
 
-#include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
+#include "laws/banded_lu.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -58,24 +58,29 @@ std::optional<KnotSpline> solve_knot_spline(const Problem& problem, const KnotLa
   if (zero_ends && extra.size() < 2) throw std::invalid_argument("solve_knot_spline: zero end accelerations need 2 extra knots");
 
   // Which extra knots are free, which keep the jerk continuous, which take a given position.
-  std::vector<int> jerk_continuous;
+  int jerk_continuous = 0;
   Unknowns unknowns;
   unknowns.velocity.assign(static_cast<std::size_t>(knots), -1);
   unknowns.acceleration.assign(static_cast<std::size_t>(knots), -1);
   unknowns.position.assign(static_cast<std::size_t>(knots), -1);
-  for (int k = 1; k + 1 < knots; ++k) unknowns.velocity[k] = unknowns.count++;
-  for (int k = 0; k < knots; ++k)
-    if (!zero_ends || (k != 0 && k != knots - 1)) unknowns.acceleration[k] = unknowns.count++;
+  // Numbered knot by knot, so that the matrix is banded (the equations below are ordered the same way).
+  std::vector<char> free_position(static_cast<std::size_t>(knots), 0), keeps_jerk(static_cast<std::size_t>(knots), 0);
   for (std::size_t e = 0; e < extra.size(); ++e) {
     const bool end_knot = e == 0 || e + 1 == extra.size();
     if (zero_ends && end_knot) {
-      unknowns.position[extra[e]] = unknowns.count++;
+      free_position[extra[e]] = 1;
     } else if (given_extra_positions == nullptr) {
-      unknowns.position[extra[e]] = unknowns.count++;
-      jerk_continuous.push_back(extra[e]);
+      free_position[extra[e]] = 1;
+      keeps_jerk[extra[e]] = 1;
+      ++jerk_continuous;
     }
   }
-  const int equations = 2 * pieces + static_cast<int>(jerk_continuous.size());
+  for (int k = 0; k < knots; ++k) {
+    if (k > 0 && k + 1 < knots) unknowns.velocity[k] = unknowns.count++;
+    if (!zero_ends || (k != 0 && k != knots - 1)) unknowns.acceleration[k] = unknowns.count++;
+    if (free_position[k]) unknowns.position[k] = unknowns.count++;
+  }
+  const int equations = 2 * pieces + jerk_continuous;
   if (equations != unknowns.count)
     throw std::logic_error("solve_knot_spline: " + std::to_string(equations) + " equations for " +
                            std::to_string(unknowns.count) + " unknowns");
@@ -89,13 +94,18 @@ std::optional<KnotSpline> solve_knot_spline(const Problem& problem, const KnotLa
   known_velocities.col(0) = problem.start_velocity;
   known_velocities.col(knots - 1) = problem.end_velocity;
 
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::MatrixXd right_hand_side = Eigen::MatrixXd::Zero(unknowns.count, joints);
-  int row = 0;
+  std::vector<BandedLu::Entry> entries;
+  Eigen::MatrixXd solution = Eigen::MatrixXd::Zero(unknowns.count, joints);  // the right-hand side until solved
+  int row = 0, lower = 0, upper = 0;
   // coefficient * value of (kind, knot): into the matrix when unknown, else onto the right-hand side.
   auto term = [&](const std::vector<int>& unknown, const Eigen::MatrixXd* known, int knot, double coefficient) {
-    if (unknown[knot] >= 0) triplets.emplace_back(row, unknown[knot], coefficient);
-    else if (known != nullptr) right_hand_side.row(row) -= coefficient * known->col(knot).transpose();
+    if (const int column = unknown[knot]; column >= 0) {
+      entries.push_back({row, column, coefficient});
+      lower = std::max(lower, row - column);
+      upper = std::max(upper, column - row);
+    } else if (known != nullptr) {
+      solution.row(row) -= coefficient * known->col(knot).transpose();
+    }
   };
   for (int i = 0; i < pieces; ++i) {
     const double h = durations[i];
@@ -112,22 +122,19 @@ std::optional<KnotSpline> solve_knot_spline(const Problem& problem, const KnotLa
     term(unknowns.acceleration, nullptr, i, -h / 2.0);
     term(unknowns.acceleration, nullptr, i + 1, -h / 2.0);
     ++row;
+    if (const int k = i + 1; keeps_jerk[k]) {  // an extra knot, so k < knots - 1
+      // (a_(k+1) - a_k) / h_k - (a_k - a_(k-1)) / h_(k-1) = 0, times the mean duration.
+      const double before = durations[k - 1], after = durations[k], mean = 0.5 * (before + after);
+      term(unknowns.acceleration, nullptr, k + 1, mean / after);
+      term(unknowns.acceleration, nullptr, k, -mean / after - mean / before);
+      term(unknowns.acceleration, nullptr, k - 1, mean / before);
+      ++row;
+    }
   }
-  for (int k : jerk_continuous) {
-    // (a_(k+1) - a_k) / h_k - (a_k - a_(k-1)) / h_(k-1) = 0, times the mean duration.
-    const double before = durations[k - 1], after = durations[k], mean = 0.5 * (before + after);
-    term(unknowns.acceleration, nullptr, k + 1, mean / after);
-    term(unknowns.acceleration, nullptr, k, -mean / after - mean / before);
-    term(unknowns.acceleration, nullptr, k - 1, mean / before);
-    ++row;
-  }
-  Eigen::SparseMatrix<double> matrix(unknowns.count, unknowns.count);
-  matrix.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-  solver.compute(matrix);
-  if (solver.info() != Eigen::Success) return std::nullopt;
-  const Eigen::MatrixXd solution = solver.solve(right_hand_side);
-  if (solver.info() != Eigen::Success || !solution.allFinite()) return std::nullopt;
+  const std::optional<BandedLu> lu = BandedLu::factorize(unknowns.count, lower, upper, entries);
+  if (!lu) return std::nullopt;
+  lu->solve(solution);
+  if (!solution.allFinite()) return std::nullopt;
 
   KnotSpline spline;
   spline.durations.assign(durations.begin(), durations.end());

@@ -52,7 +52,7 @@ enum class KnotSplineEnds {
 
 /// The spline with `durations` through the waypoints with the problem's boundary velocities, `ends` as above.
 /// `given_extra_positions` (one row per joint, one column per knot; only extra knots are read), when given,
-/// fixes the extra knots that `ends` leaves otherwise to jerk continuity. One sparse LU factorization for all
+/// fixes the extra knots that `ends` leaves otherwise to jerk continuity. One banded LU factorization for all
 /// joints. nullopt when the system is singular.
 std::optional<KnotSpline> solve_knot_spline(const Problem& problem, const KnotLayout& layout,
                                             std::span<const double> durations, KnotSplineEnds ends,
