@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -73,6 +74,14 @@ struct WarmSpline {
   CheckedTrajectory checked;
 };
 
+// A trajectory that passed every criterion of the exact check (check_trajectory_criteria), without its check:
+// solve() checks the one that is returned in full. The path deviation, which is no criterion, costs as much as the
+// criteria, and of the five or more splines per solve that pass, one is returned (4.5 % of a 10-waypoint solve's
+// instructions with jerk, docs/performance.md, "Session 18").
+CheckedTrajectory passed_criteria(Trajectory trajectory, double duration) {
+  return CheckedTrajectory{std::move(trajectory), duration, std::nullopt};
+}
+
 KnotSplineEnds ends_of(const Problem& problem) {
   return problem.limits.has_jerk() ? KnotSplineEnds::zero_acceleration : KnotSplineEnds::free_acceleration;
 }
@@ -92,14 +101,12 @@ std::optional<WarmSpline> scaled_into_limits(const Problem& problem, const KnotL
       return std::nullopt;
     }
     Trajectory trajectory = knot_spline_trajectory(*spline, layout);
-    // The path deviation (no criterion, half the check) only once it passes: check_trajectory()'s values.
-    TrajectoryCheck check = check_trajectory_criteria(trajectory, problem);
+    const TrajectoryCheck check = check_trajectory_criteria(trajectory, problem);
     if (const std::string failure = check.first_failure(problem); !failure.empty()) {
       why = failure;
     } else {
-      check.max_path_deviation = max_path_deviation(trajectory, problem);
       const double duration = trajectory.duration();
-      return WarmSpline{*spline, CheckedTrajectory{std::move(trajectory), duration, std::move(check)}};
+      return WarmSpline{*spline, passed_criteria(std::move(trajectory), duration)};
     }
     double factor = std::max(check.max_velocity_ratio, std::sqrt(check.max_acceleration_ratio));
     if (problem.limits.has_jerk()) factor = std::max(factor, std::cbrt(check.max_jerk_ratio));
@@ -289,10 +296,15 @@ std::optional<WarmSpline> refined(const Problem& problem, const KnotLayout& coar
     if (k > 0) spline.durations.push_back(times[k] - times[k - 1]);
   }
   for (int w = 0; w < problem.waypoint_count(); ++w) spline.positions.col(layout.waypoint_knots[w]) = problem.waypoint(w);
-  std::optional<CheckedTrajectory> checked =
-      checked_trajectory(problem, [&] { return knot_spline_trajectory(spline, layout); }, why);
-  if (!checked) return std::nullopt;
-  return WarmSpline{spline, std::move(*checked)};
+  try {
+    Trajectory trajectory = knot_spline_trajectory(spline, layout);
+    if (why = check_trajectory_criteria(trajectory, problem).first_failure(problem); !why.empty()) return std::nullopt;
+    const double duration = trajectory.duration();
+    return WarmSpline{spline, passed_criteria(std::move(trajectory), duration)};
+  } catch (const std::exception& error) {
+    why = error.what();
+    return std::nullopt;
+  }
 }
 
 // The runs of spline-opt's NLP (docs/spline-opt.md, "Two runs"): the conservative one, the same keeping a stall at
