@@ -439,15 +439,18 @@ class RecordingBackend final : public NlpBackend {
     const std::lock_guard<std::mutex> lock(mutex_);
     options_.push_back(options);
     statuses_.push_back(run.status);
+    mumps_iterations_.push_back(run.mumps_iterations);
     return run;
   }
   std::vector<NlpRunOptions> options() const { return options_; }
   std::vector<std::string> statuses() const { return statuses_; }
+  std::vector<int> mumps_iterations() const { return mumps_iterations_; }
 
  private:
   mutable std::mutex mutex_;
   mutable std::vector<NlpRunOptions> options_;
   mutable std::vector<std::string> statuses_;
+  mutable std::vector<int> mumps_iterations_;
 };
 
 // NlpRunOptions::fast_step_computation: every run of spline-opt takes Ipopt's search directions without the KKT
@@ -532,6 +535,34 @@ TEST(SplineOpt, StalledUnpivotedRunsContinuedByMumpsGiveMumpsAnswers) {
   EXPECT_LT(continued.nlp.iterations, rerun.nlp.iterations) << "no run was continued: the test no longer exercises it";
   EXPECT_NEAR(continued.trajectory.duration(), rerun.trajectory.duration(), 1e-9 * rerun.trajectory.duration());
   EXPECT_NEAR(continued.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+}
+
+// A run stalled at Ipopt's acceptable level on a KKT system of 4,000 rows or more is continued by the unpivoted
+// factorization before MUMPS (ipopt_backend.cpp): on the 100-waypoint walk of seed 0 with the Panda's jerk limit
+// (about 6,000 rows) the exact run stalls, and its unpivoted continuation reaches Ipopt's tolerance, where MUMPS'
+// continuation took 6 iterations of 18 ms each. No iteration on MUMPS, and MUMPS' own answer to 1e-9 relative.
+TEST(SplineOpt, AStallOnALargeKktSystemIsContinuedUnpivoted) {
+  const Problem problem = with_jerk(bench::arm_walk(100, 0), 7500.0);
+  const RecordingBackend recording;
+  const SolveResult continued = spline_opt_through(problem, recording);
+  const SolveResult mumps = spline_opt_through(problem, MumpsOnlyBackend{});
+  const std::vector<int> mumps_iterations = recording.mumps_iterations();
+  ASSERT_EQ(mumps_iterations.size(), 2u);  // the conservative and the exact run
+  EXPECT_EQ(mumps_iterations[0] + mumps_iterations[1], 0);
+  EXPECT_NEAR(continued.trajectory.duration(), mumps.trajectory.duration(), 1e-9 * mumps.trajectory.duration());
+}
+
+// On a smaller KKT system MUMPS continues a stall at once: on the 10-waypoint walk of seed 5 (about 500 rows) the
+// exact run stalls at Ipopt's acceptable level and MUMPS finishes it in a few iterations (2 when this was written).
+TEST(SplineOpt, AStallOnASmallKktSystemIsContinuedByMumps) {
+  const Problem problem = bench::arm_walk(10, 5);
+  const RecordingBackend recording;
+  spline_opt_through(problem, recording);
+  const std::vector<int> mumps_iterations = recording.mumps_iterations();
+  ASSERT_EQ(mumps_iterations.size(), 2u);  // the conservative and the exact run
+  EXPECT_EQ(mumps_iterations[0], 0);
+  EXPECT_GT(mumps_iterations[1], 0) << "the exact run did not stall: the test no longer exercises a continuation";
+  EXPECT_LT(mumps_iterations[1], 10) << "MUMPS reran the exact run instead of continuing it";
 }
 
 // The default adapter with NlpRunOptions::constant_jacobian_regularization off: the regularization of spline-opt's

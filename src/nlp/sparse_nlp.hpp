@@ -101,6 +101,7 @@ struct NlpRun {
   /// lives, at most once.
   std::function<NlpRun()> resume_stall;
   int iterations = 0;            ///< solver iterations (NLopt: objective evaluations)
+  int mumps_iterations = 0;      ///< of them, Ipopt's iterations on MUMPS' factorization (unpivoted_kkt_factorization)
   double solve_time_ms = 0.0;    ///< [ms] wall clock
   std::vector<double> solution;  ///< final point, in the NLP's scaled variables
   std::string log;               ///< captured solver output (only with derivative_test)

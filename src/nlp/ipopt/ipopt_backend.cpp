@@ -86,6 +86,14 @@ constexpr double kStallConstraintViolation = 1e-10;
 constexpr int kStallIterations = 3;
 constexpr const char* kStoppedNearTolerance = "Stopped_Near_Tolerance";
 
+// A run stalled at Ipopt's acceptable level is continued from its point and multipliers. The unpivoted factorization
+// continues it first on KKT systems of at least this many rows (variables and constraints), where MUMPS' iterations
+// are dear: spline-opt's 100-waypoint walks (about 6,000 rows) 18 ms per MUMPS iteration against 1.3 ms per
+// unpivoted one. The unpivoted continuation reaches the tolerance in about 1 of 4 stalls (3-50 waypoints, bundled
+// and generated problems); the others stall again after Ipopt's 15 acceptable iterations and MUMPS continues them
+// as before, which on small systems costs as much as it saves (docs/performance.md, "Session 18").
+constexpr int kUnpivotedContinuationRows = 4000;
+
 // Multipliers of the constraints and variable bounds at a point, as Ipopt defines them (Lagrangian
 // f + lambda' g - z_lower' (x - x_lower) + z_upper' (x - x_upper)).
 struct Multipliers {
@@ -347,6 +355,7 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
   run.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> statistics = app->Statistics(); Ipopt::IsValid(statistics))
     run.iterations = statistics->IterationCount();
+  if (kkt_solver == KktSolver::mumps) run.mumps_iterations = run.iterations;
   run.solution = tnlp->solution();
   if (final_multipliers != nullptr) *final_multipliers = tnlp->multipliers();
   if (tnlp->timed_out()) {
@@ -376,32 +385,42 @@ NlpRun run_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpR
 // from its point and multipliers (a few iterations where the retry took 24-54 on the spline-opt walks), and the
 // retry runs only if that does not reach Ipopt's tolerance. The run returned is the last one, with all runs'
 // iterations and time.
-// What follows a stalled unpivoted run `first` (solve_with_ipopt): MUMPS' continuation from its point and
-// `multipliers` with accept_unpivoted_stall, and MUMPS' run from `start` if that does not reach Ipopt's tolerance.
+// What follows a stalled unpivoted run `first` (solve_with_ipopt), with accept_unpivoted_stall: on a KKT system of
+// at least kUnpivotedContinuationRows rows the unpivoted factorization's own continuation from its point and
+// `multipliers`; MUMPS' continuation from there if that does not reach Ipopt's tolerance (or near it, as
+// accept_unpivoted_stall allows); and MUMPS' run from `start` if that does not reach Ipopt's tolerance either.
 // The caller holds ipopt_mutex().
 NlpRun after_the_stall(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options,
                        Clock::time_point started, Clock::time_point deadline, const NlpRun& first,
                        const Multipliers& multipliers) {
-  int iterations = first.iterations;
-  if (options.accept_unpivoted_stall && first.at_acceptable_level && !multipliers.constraints.empty()) {
+  int iterations = first.iterations, mumps_iterations = first.mumps_iterations;
+  // `run` with every iteration so far and the time from the start.
+  const auto with_every_iteration = [&](NlpRun run) {
+    run.iterations = iterations;
+    run.mumps_iterations = mumps_iterations;
+    run.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+    return run;
+  };
+  const bool continuable = options.accept_unpivoted_stall && first.at_acceptable_level && !multipliers.constraints.empty();
+  if (continuable && nlp.variable_count() + nlp.constraint_count() >= kUnpivotedContinuationRows) {
+    NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::suitesparse_ldl, &multipliers);
+    iterations += continued.iterations;
+    if (continued.status == solver_return_name(Ipopt::SUCCESS) || continued.status == kStoppedNearTolerance ||
+        Clock::now() >= deadline)
+      return with_every_iteration(std::move(continued));
+  }
+  if (continuable) {
     NlpRun continued = run_ipopt(nlp, first.solution, options, deadline, KktSolver::mumps, &multipliers);
     iterations += continued.iterations;
-    if (continued.status == solver_return_name(Ipopt::SUCCESS) || Clock::now() >= deadline) {
-      continued.iterations = iterations;
-      continued.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
-      return continued;
-    }
+    mumps_iterations += continued.mumps_iterations;
+    if (continued.status == solver_return_name(Ipopt::SUCCESS) || Clock::now() >= deadline)
+      return with_every_iteration(std::move(continued));
   }
-  if (!options.rerun_with_mumps) {
-    NlpRun unconverged = first;
-    unconverged.iterations = iterations;
-    unconverged.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
-    return unconverged;
-  }
+  if (!options.rerun_with_mumps) return with_every_iteration(first);
   NlpRun retry = run_ipopt(nlp, start, options, deadline, KktSolver::mumps);
-  retry.iterations += iterations;
-  retry.solve_time_ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
-  return retry;
+  iterations += retry.iterations;
+  mumps_iterations += retry.mumps_iterations;
+  return with_every_iteration(std::move(retry));
 }
 
 NlpRun solve_with_ipopt(const SparseNlp& nlp, std::span<const double> start, const NlpRunOptions& options) {
