@@ -89,9 +89,10 @@ constexpr const char* kStoppedNearTolerance = "Stopped_Near_Tolerance";
 // A run stalled at Ipopt's acceptable level is continued from its point and multipliers. The unpivoted factorization
 // continues it first on KKT systems of at least this many rows (variables and constraints), where MUMPS' iterations
 // are dear: spline-opt's 100-waypoint walks (about 6,000 rows) 18 ms per MUMPS iteration against 1.3 ms per
-// unpivoted one. The unpivoted continuation reaches the tolerance in about 1 of 4 stalls (3-50 waypoints, bundled
-// and generated problems); the others stall again after Ipopt's 15 acceptable iterations and MUMPS continues them
-// as before, which on small systems costs as much as it saves (docs/performance.md, "Session 18").
+// unpivoted one. The unpivoted continuation reaches the tolerance in 1 of 4 to 1 of 10 stalls; the others stall again
+// after Ipopt's 15 acceptable iterations and MUMPS continues them as before. Summed over generated problems'
+// continuations: -11 % of their time on these systems (80-200 waypoints), +8 % on smaller ones (3-50 waypoints),
+// which therefore keep MUMPS at once (docs/performance.md, "Session 18").
 constexpr int kUnpivotedContinuationRows = 4000;
 
 // Multipliers of the constraints and variable bounds at a point, as Ipopt defines them (Lagrangian
