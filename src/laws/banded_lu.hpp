@@ -1,6 +1,6 @@
 #pragma once
 // Private: LU factorization with partial (row) pivoting of a square banded matrix, as LAPACK's dgbtrf does it
-// (Golub & Van Loan, "Matrix Computations", 4th ed., §4.3.5): with `lower` subdiagonals and `upper` superdiagonals,
+// (Golub & Van Loan, "Matrix Computations", banded systems): with `lower` subdiagonals and `upper` superdiagonals,
 // row interchanges widen U to `lower + upper` superdiagonals and L keeps `lower` subdiagonals, so a factorization
 // costs O(n lower (lower + upper)) and a solve O(n (2 lower + upper)) per right-hand side. The knot splines of
 // spline-opt (laws/knot_spline.hpp) are such systems, with a bandwidth of a few entries at any number of knots.
